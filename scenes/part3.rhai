@@ -1,0 +1,10 @@
+// Ray Marching, Part 3: a cube of half size 1 seen from (8, 5, 7) with the look-at camera.
+let material = phong(0.2, vec3(0.7, 0.2, 0.2), 1.0, 10.0);
+scene(cube(1.0).material(material))
+  .camera(vec3(8.0, 5.0, 7.0), vec3(0.0, 0.0, 0.0), ARTICLE_FOV)
+  .ambient(0.5)
+  // The article does not print its light values in the text; these are the Shadertoy shaders':
+  .light(vec3(4.0 * sin(t), 2.0, 4.0 * cos(t)), 0.4)
+  .light(vec3(2.0 * sin(0.37 * t), 2.0 * cos(0.37 * t), 2.0), 0.4)
+  .march(#{ max_steps: 255, epsilon: 1e-4, epsilon_mode: "absolute", min_dist: 0.0, max_dist: 100.0,
+          omega: 1.0, normals: "central", normal_epsilon: 1e-4 })

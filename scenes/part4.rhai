@@ -1,0 +1,11 @@
+// Ray Marching, Part 4: constructive solid geometry, the cube intersected with a sphere of
+// radius 1.2 written as the article does, a unit sphere scaled by 1.2 (sphereSDF(p / 1.2) * 1.2).
+let material = phong(0.2, vec3(0.7, 0.2, 0.2), 1.0, 10.0);
+scene((cube(1.0) & sphere(1.0).scale(1.2)).material(material))
+  .camera(vec3(8.0, 5.0, 7.0), vec3(0.0, 0.0, 0.0), ARTICLE_FOV)
+  .ambient(0.5)
+  // The article does not print its light values in the text; these are the Shadertoy shaders':
+  .light(vec3(4.0 * sin(t), 2.0, 4.0 * cos(t)), 0.4)
+  .light(vec3(2.0 * sin(0.37 * t), 2.0 * cos(0.37 * t), 2.0), 0.4)
+  .march(#{ max_steps: 255, epsilon: 1e-4, epsilon_mode: "absolute", min_dist: 0.0, max_dist: 100.0,
+          omega: 1.0, normals: "central", normal_epsilon: 1e-4 })

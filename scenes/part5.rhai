@@ -1,0 +1,11 @@
+// Ray Marching, Part 5: as Part 4, but the cube is evaluated at p + (0, sin t, 0): it bobs.
+let material = phong(0.2, vec3(0.7, 0.2, 0.2), 1.0, 10.0);
+let cube_bobbing = cube(1.0).translate(0.0, -sin(t), 0.0);
+scene((cube_bobbing & sphere(1.0).scale(1.2)).material(material))
+  .camera(vec3(8.0, 5.0, 7.0), vec3(0.0, 0.0, 0.0), ARTICLE_FOV)
+  .ambient(0.5)
+  // The article does not print its light values in the text; these are the Shadertoy shaders':
+  .light(vec3(4.0 * sin(t), 2.0, 4.0 * cos(t)), 0.4)
+  .light(vec3(2.0 * sin(0.37 * t), 2.0 * cos(0.37 * t), 2.0), 0.4)
+  .march(#{ max_steps: 255, epsilon: 1e-4, epsilon_mode: "absolute", min_dist: 0.0, max_dist: 100.0,
+          omega: 1.0, normals: "central", normal_epsilon: 1e-4 })

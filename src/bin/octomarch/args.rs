@@ -1,0 +1,101 @@
+//! Arguments shared by the subcommands, and their validation.
+
+use crate::Failure;
+use clap::{Args, Parser, Subcommand};
+
+fn long_version() -> &'static str {
+    Box::leak(format!("{} (simd: {})", env!("CARGO_PKG_VERSION"), octomarch::simd_level()).into_boxed_str())
+}
+
+/// Signed-distance-function scenes, sphere-traced on the CPU eight rays at a time.
+#[derive(Parser, Debug)]
+#[command(name = "octomarch", version, long_version = long_version())]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a scene to a PNG.
+    Render(RenderArgs),
+    /// Time the backends on a scene, alternating them frame by frame.
+    Bench(BenchArgs),
+    /// List the built-in scenes.
+    Scenes,
+}
+
+/// Scene, size and time: what every rendering command takes.
+#[derive(Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// A `.rhai` file or a built-in scene name (see `octomarch scenes`).
+    #[arg(default_value = "part6")]
+    pub scene: String,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "640x360")]
+    pub size: String,
+    /// Scene time in seconds (the script's `t`).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub time: f64,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Output PNG.
+    #[arg(short, long, default_value = "out.png")]
+    pub output: String,
+    /// scalar or simd.
+    #[arg(long, default_value = "simd")]
+    pub backend: String,
+    /// Worker threads (0 = one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// color, depth, steps or normals.
+    #[arg(long, default_value = "color")]
+    pub view: String,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Frames per backend.
+    #[arg(long, default_value_t = 7)]
+    pub frames: usize,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses `WIDTHxHEIGHT` within the renderer's limits.
+pub fn parse_size(s: &str) -> Result<(u32, u32), Failure> {
+    let bad = || Failure::input(format!("--size: expected WIDTHxHEIGHT such as 640x360, got '{s}'"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    let max = octomarch::render::MAX_SIDE;
+    if w == 0 || h == 0 || w > max || h > max || w as u64 * h as u64 > octomarch::render::MAX_PIXELS {
+        return Err(Failure::input(format!(
+            "--size: {w}x{h} is out of range (each side 1..={max}, at most {} pixels)",
+            octomarch::render::MAX_PIXELS
+        )));
+    }
+    Ok((w, h))
+}
+
+/// Checks `--time`.
+pub fn check_time(t: f64) -> Result<f64, Failure> {
+    if t.is_finite() { Ok(t) } else { Err(Failure::input(format!("--time: expected a finite number, got {t}"))) }
+}
+
+/// Checks `--threads` and builds the pool.
+pub fn pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
+    if threads > 1024 {
+        return Err(Failure::input(format!("--threads: at most 1024, got {threads}")));
+    }
+    octomarch::render::thread_pool(threads).map_err(|e| Failure::runtime(format!("cannot start threads: {e}")))
+}

@@ -1,0 +1,64 @@
+//! The `octomarch` command line (DESIGN §4). Exit codes: 0 success, 1 failure while running,
+//! 2 bad input or usage. `--json` prints one JSON object on stdout; human text goes to stderr.
+
+mod args;
+mod bench;
+mod render_cmd;
+
+use args::{Cli, Command};
+use clap::Parser;
+use std::process::ExitCode;
+
+/// A failure with its exit code: 2 for bad input, 1 for failures while running.
+pub struct Failure {
+    /// Exit code.
+    pub code: u8,
+    /// One-line message (printed after `error: `).
+    pub message: String,
+}
+
+impl Failure {
+    /// Bad input or usage (exit 2).
+    pub fn input(message: impl Into<String>) -> Self {
+        Failure { code: 2, message: message.into() }
+    }
+    /// Something failed while running (exit 1).
+    pub fn runtime(message: impl Into<String>) -> Self {
+        Failure { code: 1, message: message.into() }
+    }
+}
+
+impl From<octomarch::ScriptError> for Failure {
+    fn from(e: octomarch::ScriptError) -> Self {
+        Failure::input(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        None => render_cmd::default_run(),
+        Some(Command::Render(a)) => render_cmd::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::Scenes) => {
+            for (name, about, _) in octomarch::scene::BUILTIN_SCENES {
+                println!("{name:10} {about}");
+            }
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {}", f.message.lines().next().unwrap_or("failed"));
+            ExitCode::from(f.code)
+        }
+    }
+}

@@ -1,0 +1,86 @@
+//! `octomarch render`, and the no-argument default.
+
+use crate::Failure;
+use crate::args::{RenderArgs, SceneArgs, check_time, parse_size, pool};
+use octomarch::{Backend, Frame, RenderOptions, View, load_scene};
+use serde_json::json;
+use std::path::Path;
+
+/// Parses `--backend`.
+pub fn parse_backend(s: &str) -> Result<Backend, Failure> {
+    match s {
+        "scalar" => Ok(Backend::Scalar),
+        "simd" => Ok(Backend::Simd),
+        "gpu" => Err(Failure::input("--backend gpu: this build has no GPU backend (use scalar or simd)")),
+        o => Err(Failure::input(format!("--backend: expected scalar or simd, got '{o}'"))),
+    }
+}
+
+/// Writes a PNG through a temporary file and a rename, so a failure never clobbers what was there.
+pub fn write_png(frame: &Frame, path: &str) -> Result<(), Failure> {
+    let target = Path::new(path);
+    if path.is_empty() || target.is_dir() {
+        return Err(Failure::input(format!("-o: '{path}' is not a file path")));
+    }
+    let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(Failure::input(format!("-o: directory '{}' does not exist", dir.display())));
+    }
+    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    frame.save_png(&tmp).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Failure::runtime(format!("cannot write {}: {e}", tmp.display()))
+    })?;
+    std::fs::rename(&tmp, target).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Failure::runtime(format!("cannot write {path}: {e}"))
+    })
+}
+
+pub fn run(a: RenderArgs) -> Result<(), Failure> {
+    let (w, h) = parse_size(&a.scene.size)?;
+    let t = check_time(a.scene.time)?;
+    let backend = parse_backend(&a.backend)?;
+    let view = View::parse(&a.view)
+        .ok_or_else(|| Failure::input(format!("--view: expected color, depth, steps or normals, got '{}'", a.view)))?;
+    let pool = pool(a.threads)?;
+    let scene = load_scene(&a.scene.scene, t)?;
+    let opts = RenderOptions { width: w, height: h, backend, view };
+    let frame = pool.install(|| octomarch::render(&scene, &opts));
+    write_png(&frame, &a.output)?;
+    let s = &frame.stats;
+    if a.json {
+        let v = json!({
+            "scene": a.scene.scene, "width": w, "height": h, "time": t, "backend": backend.name(),
+            "threads": pool.current_num_threads(), "ms": s.ms, "rays": s.rays, "hits": s.hits,
+            "steps": s.steps, "steps_per_ray": s.steps_per_ray(), "sdf_evals": s.sdf_evals,
+            "lane_utilization": s.lane_utilization(), "nan_pixels": s.nan_pixels, "exhausted": s.exhausted,
+            "output": a.output, "simd": octomarch::simd_level(),
+        });
+        println!("{v}");
+    }
+    eprintln!(
+        "rendered {} at t={t} ({w}x{h}, {backend}, {} threads) in {:.1} ms: {:.1} steps/ray -> {}",
+        a.scene.scene,
+        pool.current_num_threads(),
+        s.ms,
+        s.steps_per_ray(),
+        a.output
+    );
+    Ok(())
+}
+
+/// `octomarch` with no arguments: the default scene to `octomarch.png`.
+pub fn default_run() -> Result<(), Failure> {
+    let args = RenderArgs {
+        scene: SceneArgs { scene: "part6".into(), size: "1280x720".into(), time: 3.44 },
+        output: "octomarch.png".into(),
+        backend: "simd".into(),
+        threads: 0,
+        view: "color".into(),
+        json: false,
+    };
+    eprintln!("octomarch: rendering the default scene (part6 at t = 3.44) to octomarch.png");
+    run(args)
+}

@@ -1,0 +1,94 @@
+//! The look-at camera (the article's `viewMatrix`) and ray generation for pixels and packets.
+
+use crate::lanes::{Real, V3};
+use glam::DVec3;
+
+/// A pinhole camera: `eye` looking at `target`, `up` the approximate up direction, `fov_y` the
+/// full vertical field of view in degrees. View space looks down −Z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// Eye position.
+    pub eye: DVec3,
+    /// Point the camera looks at.
+    pub target: DVec3,
+    /// Up direction (need not be orthogonal to the view direction).
+    pub up: DVec3,
+    /// Full vertical field of view, degrees.
+    pub fov_y: f64,
+}
+
+/// The full vertical field of view, in degrees, that the article's `rayDirection(45, …)` really has:
+/// it divides by `tan(45°/2)` the full image height, not half of it.
+pub fn article_fov_y() -> f64 {
+    2.0 * (0.5 * (45f64.to_radians() / 2.0).tan()).atan().to_degrees()
+}
+
+impl Camera {
+    /// The camera of the article's Parts 3–6 start: eye at (8, 5, 7) looking at the origin.
+    pub fn look_at(eye: impl Into<DVec3>, target: impl Into<DVec3>, fov_y: f64) -> Camera {
+        Camera { eye: eye.into(), target: target.into(), up: DVec3::Y, fov_y }
+    }
+
+    /// The camera basis (side, up, forward) — the article's `s`, `u`, `f`.
+    pub fn basis(&self) -> (DVec3, DVec3, DVec3) {
+        let f = (self.target - self.eye).normalize_or(DVec3::NEG_Z);
+        let mut s = f.cross(self.up);
+        if s.length_squared() < 1e-24 {
+            // Looking straight along `up`: any perpendicular side vector will do.
+            s = f.any_orthogonal_vector();
+        }
+        let s = s.normalize();
+        (s, s.cross(f), f)
+    }
+
+    /// Prepared per-frame ray generator for a `width` × `height` image.
+    pub fn rays(&self, width: u32, height: u32) -> RayGen {
+        let (s, u, f) = self.basis();
+        let half = (self.fov_y.to_radians() * 0.5).tan();
+        // z of the view-space direction for unit pixel steps: (H/2) / tan(fov/2).
+        let z = height as f64 * 0.5 / half;
+        RayGen {
+            eye: self.eye,
+            s,
+            u,
+            f,
+            z,
+            cx: width as f64 * 0.5,
+            cy: height as f64 * 0.5,
+            pixel_angle: 2.0 * half / height as f64,
+        }
+    }
+}
+
+/// Generates primary rays; pixel (x, y) with y = 0 at the top samples its centre.
+#[derive(Clone, Copy, Debug)]
+pub struct RayGen {
+    /// Ray origin.
+    pub eye: DVec3,
+    s: DVec3,
+    u: DVec3,
+    f: DVec3,
+    z: f64,
+    cx: f64,
+    cy: f64,
+    /// Angle subtended by one pixel at the image centre (radians), for pixel-relative ε.
+    pub pixel_angle: f64,
+}
+
+impl RayGen {
+    /// Unit direction through the centre of pixel (x, y), in f64.
+    pub fn dir(&self, x: f64, y: f64) -> DVec3 {
+        let vx = x + 0.5 - self.cx;
+        let vy = self.cy - (y + 0.5);
+        (self.s * vx + self.u * vy + self.f * self.z).normalize()
+    }
+
+    /// Directions of a packet of lanes, lane `i` at pixel `pixel(i)`; computed in the lane type.
+    #[inline]
+    pub fn dirs<T: Real>(&self, pixel: impl Fn(usize) -> (f64, f64)) -> V3<T> {
+        let vx = T::from_lanes(|i| pixel(i).0 + 0.5 - self.cx);
+        let vy = T::from_lanes(|i| self.cy - (pixel(i).1 + 0.5));
+        let (s, u, f) = (V3::<T>::splat(self.s), V3::<T>::splat(self.u), V3::<T>::splat(self.f * self.z));
+        (s * vx + u * vy + f).normalize_or_zero()
+    }
+}

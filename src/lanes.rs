@@ -1,0 +1,442 @@
+//! The lane types every formula is written over: `f32` (one ray), `f64` (the reference) and
+//! `wide::f32x8` (a packet of eight rays), plus the structure-of-arrays vector [`V3`].
+//!
+//! This is the only module that touches `wide`: everything else sees the [`Real`] trait, so the
+//! scalar oracle, the f64 reference and the SIMD path run the same source and cannot drift apart.
+
+use std::fmt::Debug;
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+pub use wide::f32x8;
+
+/// A lane type: arithmetic, comparisons that produce a mask, and branch-free selection.
+///
+/// `min`/`max` follow the x86 `minps`/`maxps` rule (`a < b ? a : b`) on every lane type, so all
+/// backends treat NaN the same way.
+pub trait Real:
+    Copy
+    + Debug
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// The result of a comparison: `bool` for scalars, an all-ones/all-zeros lane mask for packets.
+    type Mask: Copy + Debug + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask> + Not<Output = Self::Mask>;
+    /// Number of lanes.
+    const LANES: usize;
+
+    /// Every lane set to `v` (constants are stored as f64 and rounded once, here).
+    fn splat(v: f64) -> Self;
+    /// Lane `i` as f64.
+    fn lane(self, i: usize) -> f64;
+    /// Builds a value from per-lane f64 values.
+    fn from_lanes(f: impl FnMut(usize) -> f64) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// `self < o ? self : o`.
+    fn min(self, o: Self) -> Self;
+    /// `self > o ? self : o`.
+    fn max(self, o: Self) -> Self;
+    /// Largest integer not above.
+    fn floor(self) -> Self;
+    /// Sine and cosine.
+    fn sin_cos(self) -> (Self, Self);
+    /// Natural logarithm.
+    fn ln(self) -> Self;
+    /// e to the power.
+    fn exp(self) -> Self;
+    /// Lane-wise `self < o`.
+    fn lt(self, o: Self) -> Self::Mask;
+    /// Lane-wise `self <= o`.
+    fn le(self, o: Self) -> Self::Mask;
+    /// Lane-wise `self > o`.
+    fn gt(self, o: Self) -> Self::Mask;
+    /// Lane-wise `self >= o`.
+    fn ge(self, o: Self) -> Self::Mask;
+    /// Lane-wise "is NaN".
+    fn is_nan(self) -> Self::Mask;
+    /// `m ? a : b`, lane by lane.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// Whether any lane of the mask is set.
+    fn any(m: Self::Mask) -> bool;
+    /// Whether mask lane `i` is set.
+    fn mask_lane(m: Self::Mask, i: usize) -> bool;
+    /// A mask with every lane set to `v`.
+    fn mask_splat(v: bool) -> Self::Mask;
+
+    /// Zero in every lane.
+    #[inline]
+    fn zero() -> Self {
+        Self::splat(0.0)
+    }
+    /// One in every lane.
+    #[inline]
+    fn one() -> Self {
+        Self::splat(1.0)
+    }
+    /// Clamps to `[lo, hi]`.
+    #[inline]
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        self.max(lo).min(hi)
+    }
+    /// −1 where negative, +1 elsewhere (the sign GLSL's `sign` gives away from zero).
+    #[inline]
+    fn sign_nonzero(self) -> Self {
+        Self::select(self.lt(Self::zero()), -Self::one(), Self::one())
+    }
+    /// Nearest integer (halves away from zero are fine for domain repetition).
+    #[inline]
+    fn round(self) -> Self {
+        (self + Self::splat(0.5)).floor()
+    }
+    /// Linear blend `a + (b − a)·t`.
+    #[inline]
+    fn mix(a: Self, b: Self, t: Self) -> Self {
+        a + (b - a) * t
+    }
+    /// `self^e` for `self ≥ 0` (0 gives 0).
+    #[inline]
+    fn powf(self, e: Self) -> Self {
+        Self::select(self.gt(Self::zero()), (self.ln() * e).exp(), Self::zero())
+    }
+}
+
+macro_rules! scalar_real {
+    ($t:ty) => {
+        impl Real for $t {
+            type Mask = bool;
+            const LANES: usize = 1;
+            #[inline]
+            fn splat(v: f64) -> Self {
+                v as $t
+            }
+            #[inline]
+            fn lane(self, _i: usize) -> f64 {
+                self as f64
+            }
+            #[inline]
+            fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+                f(0) as $t
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+            #[inline]
+            fn min(self, o: Self) -> Self {
+                if self < o { self } else { o }
+            }
+            #[inline]
+            fn max(self, o: Self) -> Self {
+                if self > o { self } else { o }
+            }
+            #[inline]
+            fn floor(self) -> Self {
+                <$t>::floor(self)
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                <$t>::sin_cos(self)
+            }
+            #[inline]
+            fn ln(self) -> Self {
+                <$t>::ln(self)
+            }
+            #[inline]
+            fn exp(self) -> Self {
+                <$t>::exp(self)
+            }
+            #[inline]
+            fn lt(self, o: Self) -> bool {
+                self < o
+            }
+            #[inline]
+            fn le(self, o: Self) -> bool {
+                self <= o
+            }
+            #[inline]
+            fn gt(self, o: Self) -> bool {
+                self > o
+            }
+            #[inline]
+            fn ge(self, o: Self) -> bool {
+                self >= o
+            }
+            #[inline]
+            fn is_nan(self) -> bool {
+                <$t>::is_nan(self)
+            }
+            #[inline]
+            fn select(m: bool, a: Self, b: Self) -> Self {
+                if m { a } else { b }
+            }
+            #[inline]
+            fn any(m: bool) -> bool {
+                m
+            }
+            #[inline]
+            fn mask_lane(m: bool, _i: usize) -> bool {
+                m
+            }
+            #[inline]
+            fn mask_splat(v: bool) -> bool {
+                v
+            }
+        }
+    };
+}
+
+scalar_real!(f32);
+scalar_real!(f64);
+
+impl Real for f32x8 {
+    type Mask = f32x8;
+    const LANES: usize = 8;
+    #[inline]
+    fn splat(v: f64) -> Self {
+        f32x8::splat(v as f32)
+    }
+    #[inline]
+    fn lane(self, i: usize) -> f64 {
+        self.as_array()[i] as f64
+    }
+    #[inline]
+    fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+        f32x8::new(std::array::from_fn(|i| f(i) as f32))
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        f32x8::sqrt(self)
+    }
+    #[inline]
+    fn abs(self) -> Self {
+        f32x8::abs(self)
+    }
+    #[inline]
+    fn min(self, o: Self) -> Self {
+        self.fast_min(o)
+    }
+    #[inline]
+    fn max(self, o: Self) -> Self {
+        self.fast_max(o)
+    }
+    #[inline]
+    fn floor(self) -> Self {
+        f32x8::floor(self)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        f32x8::sin_cos(self)
+    }
+    #[inline]
+    fn ln(self) -> Self {
+        f32x8::ln(self)
+    }
+    #[inline]
+    fn exp(self) -> Self {
+        f32x8::exp(self)
+    }
+    #[inline]
+    fn lt(self, o: Self) -> Self {
+        self.simd_lt(o)
+    }
+    #[inline]
+    fn le(self, o: Self) -> Self {
+        self.simd_le(o)
+    }
+    #[inline]
+    fn gt(self, o: Self) -> Self {
+        self.simd_gt(o)
+    }
+    #[inline]
+    fn ge(self, o: Self) -> Self {
+        self.simd_ge(o)
+    }
+    #[inline]
+    fn is_nan(self) -> Self {
+        f32x8::is_nan(self)
+    }
+    #[inline]
+    fn select(m: Self, a: Self, b: Self) -> Self {
+        m.select(a, b)
+    }
+    #[inline]
+    fn any(m: Self) -> bool {
+        m.any()
+    }
+    #[inline]
+    fn mask_lane(m: Self, i: usize) -> bool {
+        m.to_bitmask() & (1 << i) != 0
+    }
+    #[inline]
+    fn mask_splat(v: bool) -> Self {
+        if v { f32x8::splat(0.0).simd_eq(f32x8::splat(0.0)) } else { f32x8::splat(0.0) }
+    }
+}
+
+/// The SIMD instruction set `f32x8` was compiled for (what the CLI reports).
+pub fn simd_level() -> &'static str {
+    if cfg!(target_feature = "avx512f") {
+        "avx512 (f32x8 on AVX/AVX2 registers)"
+    } else if cfg!(target_feature = "avx2") && cfg!(target_feature = "fma") {
+        "avx2+fma"
+    } else if cfg!(target_feature = "avx") {
+        "avx"
+    } else if cfg!(target_arch = "x86_64") {
+        "sse2 (f32x8 as two halves: build with -C target-cpu=native)"
+    } else if cfg!(target_arch = "aarch64") {
+        "neon (f32x8 as two halves)"
+    } else {
+        "scalar fallback"
+    }
+}
+
+/// A 3-vector of lanes, structure-of-arrays: `V3<f32x8>` holds eight points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct V3<T> {
+    /// x lanes.
+    pub x: T,
+    /// y lanes.
+    pub y: T,
+    /// z lanes.
+    pub z: T,
+}
+
+/// Eight points at once.
+pub type Vec3x8 = V3<f32x8>;
+
+impl<T: Real> V3<T> {
+    /// From components.
+    #[inline]
+    pub fn new(x: T, y: T, z: T) -> Self {
+        Self { x, y, z }
+    }
+    /// Every lane holds the same constant vector.
+    #[inline]
+    pub fn splat(v: glam::DVec3) -> Self {
+        Self::new(T::splat(v.x), T::splat(v.y), T::splat(v.z))
+    }
+    /// Lane `i` as an f64 vector.
+    #[inline]
+    pub fn lane(&self, i: usize) -> glam::DVec3 {
+        glam::DVec3::new(self.x.lane(i), self.y.lane(i), self.z.lane(i))
+    }
+    /// Builds a vector from per-lane f64 vectors.
+    #[inline]
+    pub fn from_lanes(mut f: impl FnMut(usize) -> glam::DVec3) -> Self {
+        let v: [glam::DVec3; 8] = std::array::from_fn(|i| if i < T::LANES { f(i) } else { glam::DVec3::ZERO });
+        Self::new(T::from_lanes(|i| v[i].x), T::from_lanes(|i| v[i].y), T::from_lanes(|i| v[i].z))
+    }
+    /// Component `a` (0 = x, 1 = y, 2 = z).
+    #[inline]
+    pub fn get(&self, a: usize) -> T {
+        match a {
+            0 => self.x,
+            1 => self.y,
+            _ => self.z,
+        }
+    }
+    /// A copy with component `a` replaced by `v`.
+    #[inline]
+    pub fn with(mut self, a: usize, v: T) -> Self {
+        match a {
+            0 => self.x = v,
+            1 => self.y = v,
+            _ => self.z = v,
+        }
+        self
+    }
+    /// Dot product.
+    #[inline]
+    pub fn dot(self, o: Self) -> T {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// Cross product.
+    #[inline]
+    pub fn cross(self, o: Self) -> Self {
+        Self::new(self.y * o.z - self.z * o.y, self.z * o.x - self.x * o.z, self.x * o.y - self.y * o.x)
+    }
+    /// Euclidean length.
+    #[inline]
+    pub fn length(self) -> T {
+        self.dot(self).sqrt()
+    }
+    /// Unit vector; the zero vector stays zero instead of becoming NaN.
+    #[inline]
+    pub fn normalize_or_zero(self) -> Self {
+        let len2 = self.dot(self);
+        let inv = T::select(len2.gt(T::zero()), T::one() / len2.sqrt(), T::zero());
+        self * inv
+    }
+    /// Lane-wise absolute value.
+    #[inline]
+    pub fn abs(self) -> Self {
+        Self::new(self.x.abs(), self.y.abs(), self.z.abs())
+    }
+    /// Component-wise maximum with a scalar.
+    #[inline]
+    pub fn max_s(self, s: T) -> Self {
+        Self::new(self.x.max(s), self.y.max(s), self.z.max(s))
+    }
+    /// Largest component.
+    #[inline]
+    pub fn max_elem(self) -> T {
+        self.x.max(self.y.max(self.z))
+    }
+    /// Component-wise product.
+    #[inline]
+    pub fn mul_elem(self, o: Self) -> Self {
+        Self::new(self.x * o.x, self.y * o.y, self.z * o.z)
+    }
+    /// `m ? a : b`, lane by lane.
+    #[inline]
+    pub fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        Self::new(T::select(m, a.x, b.x), T::select(m, a.y, b.y), T::select(m, a.z, b.z))
+    }
+    /// `self` times a 3×3 matrix given by rows (`rows[i]·self` is component `i`).
+    #[inline]
+    pub fn mat_mul(self, rows: &[[T; 3]; 3]) -> Self {
+        let r = |row: &[T; 3]| row[0] * self.x + row[1] * self.y + row[2] * self.z;
+        Self::new(r(&rows[0]), r(&rows[1]), r(&rows[2]))
+    }
+}
+
+impl<T: Real> Add for V3<T> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+}
+impl<T: Real> Sub for V3<T> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.x - o.x, self.y - o.y, self.z - o.z)
+    }
+}
+impl<T: Real> Mul<T> for V3<T> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, s: T) -> Self {
+        Self::new(self.x * s, self.y * s, self.z * s)
+    }
+}
+impl<T: Real> Neg for V3<T> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Self::new(-self.x, -self.y, -self.z)
+    }
+}

@@ -1,0 +1,43 @@
+//! # octomarch
+//!
+//! Signed-distance-function scenes rendered by sphere tracing on the CPU, eight rays at a time.
+//!
+//! The data path: a [`Scene`] (from the Rust builder API or a Rhai script) holds an [`Sdf`] tree;
+//! the tree is [simplified](sdf::simplify) and [compiled](compile::compile) into closures over a
+//! lane type ([`f32`], [`f64`] or [`f32x8`]); the [renderer](render) spreads bands of rows over the
+//! cores, marches 4×2-pixel packets with masked early termination, shades the hits and writes a
+//! [`Frame`].
+//!
+//! ```
+//! use octomarch::{Scene, RenderOptions, render, sphere, cube};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let shape = cube(1.0)?.intersect(&sphere(1.2)?).rotate_y(0.5)?;
+//! let frame = render(&Scene::new(shape), &RenderOptions::new(160, 90));
+//! assert!(frame.stats.hits > 0);
+//! # Ok(()) }
+//! ```
+//!
+//! Build with `-C target-cpu=native` (see the README): `wide` picks its SIMD instructions at
+//! compile time, and without AVX an `f32x8` runs as two SSE halves.
+
+mod camera;
+pub mod compile;
+mod lanes;
+pub mod march;
+pub mod render;
+pub mod scene;
+pub mod sdf;
+pub mod shade;
+
+pub use camera::{Camera, RayGen, article_fov_y};
+pub use lanes::{Real, V3, Vec3x8, f32x8, simd_level};
+pub use render::{Backend, Frame, RenderOptions, Stats, View, render, render_into};
+pub use scene::{Scene, ScriptError, load_scene, run_script};
+pub use sdf::{
+    Material, Sdf, SdfError, box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere,
+    torus,
+};
+
+/// Re-exported so library users build vectors with the same type the API takes.
+pub use glam::{DVec3, dvec3};

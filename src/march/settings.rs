@@ -1,0 +1,115 @@
+//! March settings: the scene language's `.march(#{ … })` map.
+
+use std::fmt;
+
+/// How the hit threshold ε is measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EpsilonMode {
+    /// ε in scene units (the article's).
+    Absolute,
+    /// ε as a fraction of the pixel footprint at the ray's distance (a cone of constant angle).
+    Pixel,
+}
+
+/// How normals are estimated from the gradient.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalMode {
+    /// Central differences, 6 evaluations (the article's).
+    Central,
+    /// Tetrahedral differences, 4 evaluations.
+    Tetra,
+}
+
+/// Settings of the sphere tracer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MarchSettings {
+    /// Step cap per ray.
+    pub max_steps: u32,
+    /// Hit threshold (see `epsilon_mode`).
+    pub epsilon: f64,
+    /// Units of `epsilon`.
+    pub epsilon_mode: EpsilonMode,
+    /// Start distance along each ray.
+    pub min_dist: f64,
+    /// Rays reaching this distance miss.
+    pub max_dist: f64,
+    /// Over-relaxation factor in [1, 2).
+    pub omega: f64,
+    /// Normal estimator.
+    pub normals: NormalMode,
+    /// Finite-difference step for normals.
+    pub normal_epsilon: f64,
+}
+
+impl MarchSettings {
+    /// The article's settings: 255 steps, ε = 1e-4 absolute, [0, 100], central normals.
+    pub const ARTICLE: MarchSettings = MarchSettings {
+        max_steps: 255,
+        epsilon: 1e-4,
+        epsilon_mode: EpsilonMode::Absolute,
+        min_dist: 0.0,
+        max_dist: 100.0,
+        omega: 1.0,
+        normals: NormalMode::Central,
+        normal_epsilon: 1e-4,
+    };
+
+    /// The two terms of ε(t) = abs + rel·t for a pixel of the given angular size.
+    pub fn epsilon_terms(&self, pixel_angle: f64) -> (f64, f64) {
+        match self.epsilon_mode {
+            EpsilonMode::Absolute => (self.epsilon, 0.0),
+            EpsilonMode::Pixel => (0.0, self.epsilon * pixel_angle),
+        }
+    }
+
+    /// Checks every field; the message names the field and the value.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let bad =
+            |field: &'static str, value: f64, expected: &'static str| Err(SettingsError { field, value, expected });
+        if self.max_steps == 0 || self.max_steps > 100_000 {
+            return bad("max_steps", self.max_steps as f64, "an integer in 1..=100000");
+        }
+        if !(self.epsilon.is_finite() && self.epsilon > 0.0 && self.epsilon <= 1e3) {
+            return bad("epsilon", self.epsilon, "a positive number up to 1000");
+        }
+        if !(self.min_dist.is_finite() && self.min_dist >= 0.0) {
+            return bad("min_dist", self.min_dist, "a non-negative finite number");
+        }
+        if !(self.max_dist.is_finite() && self.max_dist > self.min_dist && self.max_dist <= 1e9) {
+            return bad("max_dist", self.max_dist, "a finite number above min_dist, at most 1e9");
+        }
+        if !(self.omega >= 1.0 && self.omega < 2.0) {
+            return bad("omega", self.omega, "a number in [1, 2)");
+        }
+        if !(self.normal_epsilon.is_finite() && self.normal_epsilon > 0.0 && self.normal_epsilon <= 1.0) {
+            return bad("normal_epsilon", self.normal_epsilon, "a positive number up to 1");
+        }
+        Ok(())
+    }
+}
+
+impl Default for MarchSettings {
+    /// octomarch's defaults: the article's settings until the accuracy sweep picks better ones.
+    fn default() -> Self {
+        MarchSettings::ARTICLE
+    }
+}
+
+/// A march setting out of range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettingsError {
+    /// Field name.
+    pub field: &'static str,
+    /// The value given.
+    pub value: f64,
+    /// What it must be.
+    pub expected: &'static str,
+}
+
+impl fmt::Display for SettingsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "march: {} must be {}, got {}", self.field, self.expected, self.value)
+    }
+}
+
+impl std::error::Error for SettingsError {}

@@ -1,0 +1,152 @@
+//! One band of rows: packets generated, clipped to the scene bounds, marched, shaded, written.
+
+use super::frame::{heat, to_byte};
+use super::{Prepared, Stats, View};
+use crate::camera::RayGen;
+use crate::lanes::{Real, V3};
+use crate::march::{MarchParams, march};
+use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
+use glam::DVec3;
+
+/// Packet footprint in pixels for a lane type: 4×2 for eight lanes, 1×1 for one.
+fn packet_shape<T: Real>() -> (usize, usize) {
+    match T::LANES {
+        8 => (4, 2),
+        n => (n, 1),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn render_band<T: Real>(
+    p: &Prepared<'_, T>,
+    rays: &RayGen,
+    params: &MarchParams<T>,
+    view: View,
+    y0: usize,
+    rows: usize,
+    width: usize,
+    height: usize,
+    rgba: &mut [u8],
+    depth: &mut [f32],
+    steps_out: &mut [u16],
+) -> Stats {
+    let (pw, ph) = packet_shape::<T>();
+    let mut stats = Stats::default();
+    let scene = p.scene;
+    let march_s = &scene.march;
+    let origin = V3::<T>::splat(rays.eye);
+    for py in (0..rows).step_by(ph) {
+        for px in (0..width).step_by(pw) {
+            let pixel = |i: usize| ((px + i % pw) as f64, (y0 + py + i / pw) as f64);
+            let inside = |i: usize| px + i % pw < width && py + i / pw < rows && y0 + py + i / pw < height;
+            let dir = rays.dirs::<T>(pixel);
+            // Clip each lane's ray to the scene bounds; lanes that miss the box never march.
+            let mut t0 = [0f64; 8];
+            let mut t1 = [0f64; 8];
+            let mut any_lane = false;
+            for i in 0..T::LANES {
+                let (a, b) = match (inside(i), p.bounds.ray_interval(rays.eye, dir.lane(i))) {
+                    (true, Some((a, b))) => (a.max(march_s.min_dist), b.min(march_s.max_dist)),
+                    _ => (1.0, 0.0),
+                };
+                any_lane |= a < b;
+                t0[i] = a;
+                t1[i] = b;
+            }
+            let (lt0, lt1) = (T::from_lanes(|i| t0[i]), T::from_lanes(|i| t1[i]));
+            let active = lt0.lt(lt1);
+            let res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
+            stats.sdf_evals += res.evals as u64 * T::LANES as u64;
+            stats.lane_slots += res.evals as u64 * T::LANES as u64;
+            let _ = any_lane;
+            let hit = res.hit;
+            let mut colour = V3::<T>::splat(scene.background);
+            let mut nrm = V3::<T>::splat(DVec3::ZERO);
+            if T::any(hit) {
+                let pos = origin + dir * res.t;
+                if p.needs_normals || view == View::Normals {
+                    let (n, e) = normal(&p.dist, pos, march_s.normal_epsilon, march_s.normals);
+                    nrm = n;
+                    stats.sdf_evals += e as u64 * T::LANES as u64;
+                }
+                if view == View::Color {
+                    let shaded = shade(p, pos, nrm, origin, hit, &mut stats);
+                    colour = V3::select(hit, shaded, colour);
+                }
+            }
+            for i in 0..T::LANES {
+                if !inside(i) {
+                    continue;
+                }
+                let (x, y) = (px + i % pw, py + i / pw);
+                let idx = y * width + x;
+                let is_hit = T::mask_lane(hit, i);
+                let s = res.steps.lane(i);
+                stats.rays += 1;
+                stats.steps += s as u64;
+                stats.hits += is_hit as u64;
+                stats.exhausted += T::mask_lane(res.exhausted, i) as u64;
+                depth[idx] = if is_hit { res.t.lane(i) as f32 } else { f32::INFINITY };
+                steps_out[idx] = s.min(u16::MAX as f64) as u16;
+                let rgb = match view {
+                    View::Color => colour.lane(i).to_array(),
+                    View::Normals if is_hit => ((nrm.lane(i) + DVec3::ONE) * 0.5).to_array(),
+                    View::Depth if is_hit => [1.0 - res.t.lane(i) / march_s.max_dist; 3],
+                    View::Steps => heat(s / march_s.max_steps as f64),
+                    _ => scene.background.to_array(),
+                };
+                let rgb = if rgb.iter().any(|v| v.is_nan()) {
+                    stats.nan_pixels += 1;
+                    scene.background.to_array()
+                } else {
+                    rgb
+                };
+                let o = idx * 4;
+                rgba[o] = to_byte(rgb[0]);
+                rgba[o + 1] = to_byte(rgb[1]);
+                rgba[o + 2] = to_byte(rgb[2]);
+                rgba[o + 3] = 255;
+            }
+        }
+    }
+    stats
+}
+
+/// Shades the hit lanes of a packet: material lookup, then each material present in the packet.
+fn shade<T: Real>(p: &Prepared<'_, T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
+    let lighting = &p.scene.lighting;
+    let lanes = T::LANES as u64;
+    let ids = p.materials.as_ref().map(|m| {
+        stats.sdf_evals += lanes;
+        m(&pos).1
+    });
+    let occlusion = match lighting.ao {
+        Some(strength) => {
+            let (o, e) = ambient_occlusion(&p.dist, pos, n, strength);
+            stats.sdf_evals += e as u64 * lanes;
+            o
+        }
+        None => T::one(),
+    };
+    let mut shadow = |i: usize, l: &V3<T>| -> T {
+        let Some(k) = lighting.shadows else { return T::one() };
+        let to_light = V3::<T>::splat(lighting.lights[i].pos) - pos;
+        let start = pos + n * T::splat(2e-3);
+        let (v, e) = soft_shadow(&p.dist, start, *l, to_light.length(), k, hit);
+        stats.sdf_evals += e as u64 * lanes;
+        v
+    };
+    let mut colour = V3::<T>::splat(DVec3::ZERO);
+    for (id, m) in p.table.materials.iter().enumerate() {
+        let mask = match ids {
+            Some(ids) => hit & (ids - T::splat(id as f64)).abs().lt(T::splat(0.5)),
+            None if id == 0 => hit,
+            None => continue,
+        };
+        if T::any(mask) {
+            let c = shade_material(m, lighting, pos, n, eye, occlusion, &mut shadow);
+            colour = V3::select(mask, c, colour);
+        }
+    }
+    colour
+}

@@ -1,0 +1,86 @@
+//! Rendering: a scene compiled for one lane type, bands of rows spread over the cores with rayon,
+//! 4×2-pixel packets (or single pixels for the scalar backend) marched and shaded.
+
+mod band;
+mod frame;
+mod prepared;
+
+pub use frame::{Frame, Stats, View};
+pub use prepared::Prepared;
+
+use crate::lanes::f32x8;
+use crate::scene::Scene;
+use std::fmt;
+use std::time::Instant;
+
+/// Which evaluator renders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// One ray at a time in f32: the baseline and the oracle.
+    Scalar,
+    /// Eight rays at a time in `f32x8`.
+    Simd,
+}
+
+impl Backend {
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Scalar => "scalar",
+            Backend::Simd => "simd",
+        }
+    }
+}
+
+impl fmt::Display for Backend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What to render.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Evaluator.
+    pub backend: Backend,
+    /// What the colour buffer shows.
+    pub view: View,
+}
+
+impl RenderOptions {
+    /// Colour view with the SIMD backend.
+    pub fn new(width: u32, height: u32) -> Self {
+        RenderOptions { width, height, backend: Backend::Simd, view: View::Color }
+    }
+}
+
+/// Largest accepted image side, and pixel count (a 16k × 16k frame).
+pub const MAX_SIDE: u32 = 16384;
+/// Largest accepted pixel count.
+pub const MAX_PIXELS: u64 = 16384 * 16384;
+
+/// Renders `scene` on the current rayon pool (use `pool.install` to choose the thread count).
+pub fn render(scene: &Scene, opts: &RenderOptions) -> Frame {
+    let mut frame = Frame::new(opts.width, opts.height);
+    render_into(scene, opts, &mut frame);
+    frame
+}
+
+/// Renders into an existing frame (resized if needed), so a window loop allocates nothing.
+pub fn render_into(scene: &Scene, opts: &RenderOptions, frame: &mut Frame) {
+    let start = Instant::now();
+    match opts.backend {
+        Backend::Scalar => Prepared::<f32>::new(scene).render_into(opts, frame),
+        Backend::Simd => Prepared::<f32x8>::new(scene).render_into(opts, frame),
+    }
+    frame.stats.ms = start.elapsed().as_secs_f64() * 1e3;
+}
+
+/// A rayon pool with `threads` workers (0 = one per core).
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build()
+}

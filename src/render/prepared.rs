@@ -1,0 +1,74 @@
+//! A scene compiled for one lane type: closures, material table, bounds, lighting.
+
+use super::band::render_band;
+use super::{Frame, RenderOptions, Stats};
+use crate::compile::{Eval, MaterialEval, MaterialTable, compile, compile_materials};
+use crate::lanes::Real;
+use crate::march::MarchParams;
+use crate::scene::Scene;
+use crate::sdf::{Aabb, simplify};
+use rayon::prelude::*;
+
+/// Rows per band: the unit of work rayon distributes (a multiple of the packet height).
+pub(crate) const BAND_ROWS: usize = 8;
+
+/// A scene compiled for lane type `T` (`f32`: scalar, `f32x8`: SIMD, `f64`: reference).
+pub struct Prepared<'s, T: Real> {
+    /// The scene it was compiled from.
+    pub scene: &'s Scene,
+    /// Distance.
+    pub dist: Eval<T>,
+    /// Material lookup, when the scene has more than one material.
+    pub materials: Option<MaterialEval<T>>,
+    /// Materials by id.
+    pub table: MaterialTable,
+    /// Where surfaces can be: rays outside it are not marched.
+    pub bounds: Aabb,
+    /// Whether any material or view needs normals.
+    pub needs_normals: bool,
+}
+
+impl<'s, T: Real> Prepared<'s, T> {
+    /// Simplifies and compiles `scene`'s tree for `T`.
+    pub fn new(scene: &'s Scene) -> Self {
+        let tree = simplify(&scene.sdf);
+        let mut table = MaterialTable::default();
+        let materials = compile_materials::<T>(&tree, &scene.default_material, &mut table);
+        let needs_normals = table.materials.iter().any(|m| m.needs_normal());
+        // Hits are accepted up to ε(t) outside the surface: widen the box by the largest ε.
+        let (abs, rel) = scene.march.epsilon_terms(std::f64::consts::PI);
+        let slack = abs + rel * scene.march.max_dist + 1e-6;
+        Prepared {
+            scene,
+            dist: compile::<T>(&tree),
+            materials,
+            table,
+            bounds: tree.bounds().expand(slack),
+            needs_normals,
+        }
+    }
+
+    /// Renders into `frame` (resized to the options' size) on the current rayon pool.
+    pub fn render_into(&self, opts: &RenderOptions, frame: &mut Frame) {
+        let (w, h) = (opts.width as usize, opts.height as usize);
+        frame.resize(opts.width, opts.height);
+        let rays = self.scene.camera.rays(opts.width, opts.height);
+        let params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
+        let stats = frame
+            .rgba
+            .par_chunks_mut(w * 4 * BAND_ROWS)
+            .zip(frame.depth.par_chunks_mut(w * BAND_ROWS))
+            .zip(frame.steps.par_chunks_mut(w * BAND_ROWS))
+            .enumerate()
+            .map(|(band, ((rgba, depth), steps))| {
+                let y0 = band * BAND_ROWS;
+                let rows = BAND_ROWS.min(h - y0);
+                render_band(self, &rays, &params, opts.view, y0, rows, w, h, rgba, depth, steps)
+            })
+            .reduce(Stats::default, |mut a, b| {
+                a.add(&b);
+                a
+            });
+        frame.stats = stats;
+    }
+}

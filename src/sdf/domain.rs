@@ -1,0 +1,104 @@
+//! Domain operations: repetition, mirroring, rounding, shells, twist and bend.
+//!
+//! Twist and bend are not isometries; their correction is a *local* Lipschitz bound (see
+//! [`warp_correct`]) instead of a global constant, so they stay safe at any radius.
+
+use super::error::{finite, invalid, non_negative, non_negative3, positive};
+use super::{Node, Sdf, SdfError};
+use crate::lanes::{Real, V3};
+use glam::DVec3;
+
+impl Sdf {
+    /// Repeats the shape forever with period `p` per axis (0 leaves that axis alone). The shape
+    /// must fit inside one cell on every repeated axis, so no cell's copy overlaps a neighbour.
+    pub fn repeat(&self, period: impl Into<DVec3>) -> Result<Sdf, SdfError> {
+        let period = non_negative3("repeat", "period", period.into())?;
+        if period == DVec3::ZERO {
+            return Ok(self.clone());
+        }
+        let b = self.bounds();
+        for axis in 0..3 {
+            let p = period[axis];
+            if p > 0.0 && !(b.min[axis] >= -0.5 * p && b.max[axis] <= 0.5 * p) {
+                return Err(invalid(
+                    "repeat",
+                    ["period.x", "period.y", "period.z"][axis],
+                    p,
+                    "at least twice the shape's extent from the origin on that axis",
+                ));
+            }
+        }
+        Ok(Sdf::new(Node::Repeat { child: self.clone(), period }))
+    }
+    /// Mirrors across the YZ plane: the shape's +X half is reflected onto −X.
+    pub fn mirror_x(&self) -> Sdf {
+        self.mirror([true, false, false])
+    }
+    /// Mirrors across the XZ plane.
+    pub fn mirror_y(&self) -> Sdf {
+        self.mirror([false, true, false])
+    }
+    /// Mirrors across the XY plane.
+    pub fn mirror_z(&self) -> Sdf {
+        self.mirror([false, false, true])
+    }
+    /// Mirrors across the chosen coordinate planes.
+    pub fn mirror(&self, axes: [bool; 3]) -> Sdf {
+        Sdf::new(Node::Mirror { child: self.clone(), axes })
+    }
+    /// Grows the shape by `r`, rounding its edges.
+    pub fn round(&self, r: f64) -> Result<Sdf, SdfError> {
+        Ok(Sdf::new(Node::Round { child: self.clone(), r: non_negative("round", "radius", r)? }))
+    }
+    /// Hollows the shape into a shell of half thickness `th` around its surface.
+    pub fn shell(&self, th: f64) -> Result<Sdf, SdfError> {
+        Ok(Sdf::new(Node::Shell { child: self.clone(), thickness: positive("shell", "thickness", th)? }))
+    }
+    /// Twists the shape about +Y by `k` radians per unit of height.
+    pub fn twist(&self, k: f64) -> Result<Sdf, SdfError> {
+        Ok(Sdf::new(Node::Twist { child: self.clone(), k: finite("twist", "rate", k)? }))
+    }
+    /// Bends the shape in the XY plane by `k` radians per unit along X.
+    pub fn bend(&self, k: f64) -> Result<Sdf, SdfError> {
+        Ok(Sdf::new(Node::Bend { child: self.clone(), k: finite("bend", "rate", k)? }))
+    }
+}
+
+/// The point in the repeated cell: `p − period·round(p / period)` on repeated axes.
+#[inline]
+pub(crate) fn repeat_point<T: Real>(p: V3<T>, period: DVec3) -> V3<T> {
+    let axis = |v: T, per: f64| {
+        if per > 0.0 { v - T::splat(per) * (v * T::splat(1.0 / per)).round() } else { v }
+    };
+    V3::new(axis(p.x, period.x), axis(p.y, period.y), axis(p.z, period.z))
+}
+
+/// Twist's inverse map and the radius its distortion grows with: `(R_y(−k·y)·p, |p.xz|)`.
+#[inline]
+pub(crate) fn twist_point<T: Real>(p: V3<T>, k: f64) -> (V3<T>, T) {
+    let (s, c) = (p.y * T::splat(k)).sin_cos();
+    let q = V3::new(c * p.x - s * p.z, p.y, s * p.x + c * p.z);
+    (q, (p.x * p.x + p.z * p.z).sqrt())
+}
+
+/// Bend's inverse map and its distortion radius: `(R_z(−k·x)·p, |p.xy|)`.
+#[inline]
+pub(crate) fn bend_point<T: Real>(p: V3<T>, k: f64) -> (V3<T>, T) {
+    let (s, c) = (p.x * T::splat(k)).sin_cos();
+    let q = V3::new(c * p.x + s * p.y, c * p.y - s * p.x, p.z);
+    (q, (p.x * p.x + p.y * p.y).sqrt())
+}
+
+/// Safe distance after a warp whose Jacobian norm at radius ρ is at most `1 + |k|·ρ`.
+///
+/// Within a ball of radius δ around p the radius is at most ρ + δ, so the warped function changes
+/// by at most δ·(1 + |k|(ρ + δ)). The largest δ with that change ≤ |f| solves
+/// |k|δ² + (1 + |k|ρ)δ − |f| = 0; the form `2f / (a + √(a² + 4|k||f|))` is its stable root (it
+/// needs no division by k) and is itself 1-Lipschitz.
+#[inline]
+pub(crate) fn warp_correct<T: Real>(f: T, rho: T, k: f64) -> T {
+    let k = T::splat(k.abs());
+    let a = T::one() + k * rho;
+    let two = T::splat(2.0);
+    two * f / (a + (a * a + T::splat(4.0) * k * f.abs()).sqrt())
+}

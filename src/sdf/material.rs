@@ -1,0 +1,65 @@
+//! Surface materials: what the shader does where a ray hits.
+
+use super::error::{non_negative, non_negative3};
+use super::{Node, Sdf, SdfError};
+use glam::DVec3;
+
+/// A surface material.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Material {
+    /// Flat colour, no lighting (the article's Part 1).
+    Unlit(DVec3),
+    /// The article's Phong model: ambient `ka`, diffuse `kd`, specular `ks`, exponent `shininess`.
+    Phong { ka: DVec3, kd: DVec3, ks: DVec3, shininess: f64 },
+    /// Phong with `ka = kd = (N + 1) / 2` (the article's Part 6).
+    NormalPhong { ks: DVec3, shininess: f64 },
+}
+
+impl Material {
+    /// The article's Parts 2–5 material.
+    pub fn article() -> Material {
+        Material::Phong { ka: DVec3::splat(0.2), kd: DVec3::new(0.7, 0.2, 0.2), ks: DVec3::ONE, shininess: 10.0 }
+    }
+    /// Flat colour.
+    pub fn unlit(rgb: impl Into<DVec3>) -> Result<Material, SdfError> {
+        Ok(Material::Unlit(non_negative3("unlit", "colour", rgb.into())?))
+    }
+    /// Phong material.
+    pub fn phong(
+        ka: impl Into<DVec3>,
+        kd: impl Into<DVec3>,
+        ks: impl Into<DVec3>,
+        shininess: f64,
+    ) -> Result<Material, SdfError> {
+        Ok(Material::Phong {
+            ka: non_negative3("phong", "ka", ka.into())?,
+            kd: non_negative3("phong", "kd", kd.into())?,
+            ks: non_negative3("phong", "ks", ks.into())?,
+            shininess: non_negative("phong", "shininess", shininess)?,
+        })
+    }
+    /// Normal-coloured Phong material.
+    pub fn normal_phong(ks: impl Into<DVec3>, shininess: f64) -> Result<Material, SdfError> {
+        Ok(Material::NormalPhong {
+            ks: non_negative3("normal_phong", "ks", ks.into())?,
+            shininess: non_negative("normal_phong", "shininess", shininess)?,
+        })
+    }
+    /// Whether shading needs the surface normal.
+    pub fn needs_normal(&self) -> bool {
+        !matches!(self, Material::Unlit(_))
+    }
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material::NormalPhong { ks: DVec3::splat(0.6), shininess: 16.0 }
+    }
+}
+
+impl Sdf {
+    /// Gives everything below this node the material `m` (the innermost material wins).
+    pub fn material(&self, m: Material) -> Sdf {
+        Sdf::new(Node::Material { child: self.clone(), material: m })
+    }
+}

@@ -1,0 +1,197 @@
+//! The SDF tree: node types, the builder API, validation, bounds, exactness and Lipschitz factors.
+//!
+//! A tree is immutable and shared (`Sdf` is an `Arc`); building a node validates its parameters,
+//! so a tree that exists is a tree that can be evaluated. One file per node family holds the
+//! builder functions and the distance formulas (generic over [`Real`](crate::Real)) together.
+
+mod bounds;
+mod csg;
+mod domain;
+mod error;
+mod material;
+mod primitives;
+mod simplify;
+mod transform;
+
+pub use bounds::Aabb;
+pub use csg::Blend;
+pub use error::{MAX_PARAM, SdfError};
+pub use material::Material;
+pub use primitives::{box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere, torus};
+pub use simplify::simplify;
+
+pub(crate) use csg::{smooth_max, smooth_min};
+pub(crate) use domain::{bend_point, repeat_point, twist_point, warp_correct};
+pub(crate) use primitives::{box_distance, eval_primitive};
+
+use glam::{DMat3, DVec3};
+use std::sync::Arc;
+
+/// A signed distance function: a shared, immutable, validated tree of [`Node`]s.
+///
+/// Node count and depth are computed once at construction (saturating), so limits on untrusted
+/// scripts cost O(1) per node, even for trees that share subtrees.
+#[derive(Clone, Debug)]
+pub struct Sdf {
+    node: Arc<Node>,
+    count: usize,
+    depth: usize,
+}
+
+/// A primitive shape (leaf of the tree). Sizes are half extents; see DESIGN §2 for axes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Primitive {
+    /// Sphere of radius `r` at the origin.
+    Sphere { r: f64 },
+    /// Axis-aligned box with half extents `half`.
+    Box { half: DVec3 },
+    /// Box with half extents `half` whose edges are rounded with radius `r` (outer size stays `half`).
+    RoundBox { half: DVec3, r: f64 },
+    /// Capped cylinder along +Y: radius `r`, half height `half_h`.
+    Cylinder { r: f64, half_h: f64 },
+    /// Segment `a`–`b` swept by a ball of radius `r`.
+    Capsule { a: DVec3, b: DVec3, r: f64 },
+    /// Torus in the XZ plane: ring radius `major`, tube radius `minor`.
+    Torus { major: f64, minor: f64 },
+    /// Half-space `dot(p, normal) <= offset` (`normal` is unit length).
+    Plane { normal: DVec3, offset: f64 },
+    /// Regular octahedron `|x| + |y| + |z| <= s`.
+    Octahedron { s: f64 },
+    /// Ellipsoid with semi-axes `radii` (a bound, not exact).
+    Ellipsoid { radii: DVec3 },
+    /// Capped cone, apex at (0, height, 0), base disc on y = 0; `angle` is the half angle at the apex.
+    Cone { angle: f64, height: f64 },
+}
+
+/// One node of the tree.
+#[derive(Clone, Debug)]
+pub enum Node {
+    /// A primitive shape.
+    Primitive(Primitive),
+    /// `min` over the children (n-ary, flattened).
+    Union(Vec<Sdf>),
+    /// `max` over the children (n-ary, flattened).
+    Intersect(Vec<Sdf>),
+    /// `max(a, −b)`: `a` with `b` carved away.
+    Difference(Sdf, Sdf),
+    /// Polynomial smooth blend of two shapes with radius `k > 0`.
+    Smooth { blend: Blend, a: Sdf, b: Sdf, k: f64 },
+    /// Rigid motion: the shape is rotated by `rot` then moved by `offset`.
+    Rigid { child: Sdf, rot: DMat3, offset: DVec3 },
+    /// Uniform scale by `s` with the article's correction `f(p / s)·s`.
+    Scale { child: Sdf, s: f64 },
+    /// Non-uniform scale with the min-factor correction `f(p / s)·min(s)`.
+    ScaleXyz { child: Sdf, s: DVec3 },
+    /// Infinite repetition with the given period per axis (0 = not repeated on that axis).
+    Repeat { child: Sdf, period: DVec3 },
+    /// Mirror: the positive side of each chosen axis is reflected onto the negative side.
+    Mirror { child: Sdf, axes: [bool; 3] },
+    /// Rounding: `f − r` (grows the shape by `r`).
+    Round { child: Sdf, r: f64 },
+    /// Onion shell: `|f| − thickness`.
+    Shell { child: Sdf, thickness: f64 },
+    /// Twist about +Y: `k` radians per unit of height.
+    Twist { child: Sdf, k: f64 },
+    /// Bend about +Z: `k` radians per unit along X.
+    Bend { child: Sdf, k: f64 },
+    /// Assigns a material to everything below.
+    Material { child: Sdf, material: Material },
+}
+
+impl Sdf {
+    pub(crate) fn new(node: Node) -> Sdf {
+        let mut s = Sdf { node: Arc::new(node), count: 1, depth: 1 };
+        let (count, depth) =
+            s.children().iter().fold((1usize, 0usize), |(n, d), c| (n.saturating_add(c.count), d.max(c.depth)));
+        s.count = count;
+        s.depth = depth + 1;
+        s
+    }
+    /// The root node.
+    pub fn node(&self) -> &Node {
+        &self.node
+    }
+    /// The direct children of the root node.
+    pub fn children(&self) -> Vec<&Sdf> {
+        match self.node() {
+            Node::Primitive(_) => vec![],
+            Node::Union(c) | Node::Intersect(c) => c.iter().collect(),
+            Node::Difference(a, b) | Node::Smooth { a, b, .. } => vec![a, b],
+            Node::Rigid { child, .. }
+            | Node::Scale { child, .. }
+            | Node::ScaleXyz { child, .. }
+            | Node::Repeat { child, .. }
+            | Node::Mirror { child, .. }
+            | Node::Round { child, .. }
+            | Node::Shell { child, .. }
+            | Node::Twist { child, .. }
+            | Node::Bend { child, .. }
+            | Node::Material { child, .. } => vec![child],
+        }
+    }
+    /// Number of nodes with shared subtrees counted each time they are used (what compiling costs).
+    pub fn node_count(&self) -> usize {
+        self.count
+    }
+    /// Depth of the tree (a leaf has depth 1).
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+    /// Short name of the root node's kind, as the scene language spells it.
+    pub fn kind(&self) -> &'static str {
+        match self.node() {
+            Node::Primitive(p) => p.name(),
+            Node::Union(_) => "union",
+            Node::Intersect(_) => "intersect",
+            Node::Difference(..) => "difference",
+            Node::Smooth { blend, .. } => blend.name(),
+            Node::Rigid { .. } => "transform",
+            Node::Scale { .. } => "scale",
+            Node::ScaleXyz { .. } => "scale_xyz",
+            Node::Repeat { .. } => "repeat",
+            Node::Mirror { .. } => "mirror",
+            Node::Round { .. } => "round",
+            Node::Shell { .. } => "shell",
+            Node::Twist { .. } => "twist",
+            Node::Bend { .. } => "bend",
+            Node::Material { .. } => "material",
+        }
+    }
+    /// Whether the function is the exact Euclidean distance everywhere (otherwise it is a bound:
+    /// same sign, never larger in magnitude than the true distance).
+    pub fn is_exact(&self) -> bool {
+        match self.node() {
+            Node::Primitive(p) => !matches!(p, Primitive::Ellipsoid { .. }),
+            Node::Rigid { child, .. } | Node::Scale { child, .. } | Node::Material { child, .. } => child.is_exact(),
+            Node::Union(c) | Node::Intersect(c) => c.len() == 1 && c[0].is_exact(),
+            _ => false,
+        }
+    }
+    /// The Lipschitz constant this node guarantees for its output, given its children's. Every
+    /// correction in octomarch keeps this at most 1, which is what makes sphere tracing safe.
+    pub fn lipschitz(&self) -> f64 {
+        self.children().iter().map(|c| c.lipschitz()).fold(1.0, f64::max)
+    }
+    /// Conservative axis-aligned bounds of the shape's interior (may be infinite).
+    pub fn bounds(&self) -> Aabb {
+        bounds::of(self)
+    }
+}
+
+impl Primitive {
+    /// The scene-language name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Primitive::Sphere { .. } => "sphere",
+            Primitive::Box { .. } => "box",
+            Primitive::RoundBox { .. } => "round_box",
+            Primitive::Cylinder { .. } => "cylinder",
+            Primitive::Capsule { .. } => "capsule",
+            Primitive::Torus { .. } => "torus",
+            Primitive::Plane { .. } => "plane",
+            Primitive::Octahedron { .. } => "octahedron",
+            Primitive::Ellipsoid { .. } => "ellipsoid",
+            Primitive::Cone { .. } => "cone",
+        }
+    }
+}

@@ -1,0 +1,165 @@
+//! Primitive shapes: builders that validate, and one generic distance formula each.
+
+use super::error::{finite, finite3, invalid, non_negative, positive, positive3};
+use super::{Node, Primitive, Sdf, SdfError};
+use crate::lanes::{Real, V3};
+use glam::DVec3;
+
+fn prim(p: Primitive) -> Sdf {
+    Sdf::new(Node::Primitive(p))
+}
+
+/// Sphere of radius `r` centred at the origin.
+pub fn sphere(r: f64) -> Result<Sdf, SdfError> {
+    Ok(prim(Primitive::Sphere { r: positive("sphere", "radius", r)? }))
+}
+
+/// Axis-aligned box with half extents `half`.
+pub fn box3(half: impl Into<DVec3>) -> Result<Sdf, SdfError> {
+    Ok(prim(Primitive::Box { half: positive3("box", "half extents", half.into())? }))
+}
+
+/// Cube with half size `h`.
+pub fn cube(h: f64) -> Result<Sdf, SdfError> {
+    let h = positive("cube", "half size", h)?;
+    Ok(prim(Primitive::Box { half: DVec3::splat(h) }))
+}
+
+/// Box with half extents `half` and edges rounded by `r` (the outer size stays `half`).
+pub fn round_box(half: impl Into<DVec3>, r: f64) -> Result<Sdf, SdfError> {
+    let half = positive3("round_box", "half extents", half.into())?;
+    let r = non_negative("round_box", "radius", r)?;
+    if r > half.min_element() {
+        return Err(invalid("round_box", "radius", r, "at most the smallest half extent"));
+    }
+    Ok(prim(Primitive::RoundBox { half, r }))
+}
+
+/// Capped cylinder standing along +Y with radius `r` and half height `half_h`.
+pub fn cylinder(r: f64, half_h: f64) -> Result<Sdf, SdfError> {
+    Ok(prim(Primitive::Cylinder {
+        r: positive("cylinder", "radius", r)?,
+        half_h: positive("cylinder", "half height", half_h)?,
+    }))
+}
+
+/// Capsule: the segment `a`–`b` swept by a ball of radius `r`.
+pub fn capsule(a: impl Into<DVec3>, b: impl Into<DVec3>, r: f64) -> Result<Sdf, SdfError> {
+    Ok(prim(Primitive::Capsule {
+        a: finite3("capsule", "a", a.into())?,
+        b: finite3("capsule", "b", b.into())?,
+        r: positive("capsule", "radius", r)?,
+    }))
+}
+
+/// Torus lying in the XZ plane: ring radius `major`, tube radius `minor`.
+pub fn torus(major: f64, minor: f64) -> Result<Sdf, SdfError> {
+    Ok(prim(Primitive::Torus {
+        major: positive("torus", "major radius", major)?,
+        minor: positive("torus", "minor radius", minor)?,
+    }))
+}
+
+/// Half-space below the plane `dot(p, n̂) = offset` (`normal` is normalised here).
+pub fn plane(normal: impl Into<DVec3>, offset: f64) -> Result<Sdf, SdfError> {
+    let n = finite3("plane", "normal", normal.into())?;
+    let len = n.length();
+    if !(len > 1e-12) {
+        return Err(invalid("plane", "normal", n.to_array(), "a non-zero vector"));
+    }
+    Ok(prim(Primitive::Plane { normal: n / len, offset: finite("plane", "offset", offset)? }))
+}
+
+/// Regular octahedron `|x| + |y| + |z| <= s`.
+pub fn octahedron(s: f64) -> Result<Sdf, SdfError> {
+    Ok(prim(Primitive::Octahedron { s: positive("octahedron", "size", s)? }))
+}
+
+/// Ellipsoid with semi-axes `radii`.
+pub fn ellipsoid(radii: impl Into<DVec3>) -> Result<Sdf, SdfError> {
+    Ok(prim(Primitive::Ellipsoid { radii: positive3("ellipsoid", "radii", radii.into())? }))
+}
+
+/// Capped cone: apex at (0, h, 0), base disc on y = 0, `angle` the half angle at the apex (radians).
+pub fn cone(angle: f64, h: f64) -> Result<Sdf, SdfError> {
+    let angle = positive("cone", "angle", angle)?;
+    if angle >= std::f64::consts::FRAC_PI_2 {
+        return Err(invalid("cone", "angle", angle, "a half angle below pi/2"));
+    }
+    Ok(prim(Primitive::Cone { angle, height: positive("cone", "height", h)? }))
+}
+
+/// Exact distance to a box of half extents `b` (the article's `cubeSDF`, generalised).
+#[inline]
+pub(crate) fn box_distance<T: Real>(p: V3<T>, b: V3<T>) -> T {
+    let q = p.abs() - b;
+    q.max_s(T::zero()).length() + q.max_elem().min(T::zero())
+}
+
+/// Length of a 2-vector.
+#[inline]
+fn len2<T: Real>(x: T, y: T) -> T {
+    (x * x + y * y).sqrt()
+}
+
+/// Evaluates a primitive at `p` (all formulas in one place, generic over the lane type).
+#[inline]
+pub(crate) fn eval_primitive<T: Real>(prim: &Primitive, p: V3<T>) -> T {
+    let c = T::splat;
+    match *prim {
+        Primitive::Sphere { r } => p.length() - c(r),
+        Primitive::Box { half } => box_distance(p, V3::splat(half)),
+        Primitive::RoundBox { half, r } => box_distance(p, V3::splat(half - DVec3::splat(r))) - c(r),
+        Primitive::Cylinder { r, half_h } => {
+            let dx = len2(p.x, p.z) - c(r);
+            let dy = p.y.abs() - c(half_h);
+            dx.max(dy).min(T::zero()) + len2(dx.max(T::zero()), dy.max(T::zero()))
+        }
+        Primitive::Capsule { a, b, r } => {
+            let ba = b - a;
+            let pa = p - V3::splat(a);
+            let inv = if ba.length_squared() > 0.0 { 1.0 / ba.length_squared() } else { 0.0 };
+            let h = (pa.dot(V3::splat(ba)) * c(inv)).clamp(T::zero(), T::one());
+            (pa - V3::splat(ba) * h).length() - c(r)
+        }
+        Primitive::Torus { major, minor } => len2(len2(p.x, p.z) - c(major), p.y) - c(minor),
+        Primitive::Plane { normal, offset } => p.dot(V3::splat(normal)) - c(offset),
+        Primitive::Octahedron { s } => octahedron_distance(p, c(s)),
+        Primitive::Ellipsoid { radii } => {
+            // |p / r| − 1 has Lipschitz constant 1 / min(r): scaling by min(r) makes it a safe bound.
+            let q = V3::new(p.x * c(1.0 / radii.x), p.y * c(1.0 / radii.y), p.z * c(1.0 / radii.z));
+            (q.length() - T::one()) * c(radii.min_element())
+        }
+        Primitive::Cone { angle, height } => {
+            // Inigo Quilez's exact capped cone, apex moved from the origin to (0, h, 0).
+            let (qx, qy) = (height * angle.tan(), -height);
+            let wx = len2(p.x, p.z);
+            let wy = p.y - c(height);
+            let qq = qx * qx + qy * qy;
+            let ta = ((wx * c(qx) + wy * c(qy)) * c(1.0 / qq)).clamp(T::zero(), T::one());
+            let (ax, ay) = (wx - c(qx) * ta, wy - c(qy) * ta);
+            let tb = (wx * c(1.0 / qx)).clamp(T::zero(), T::one());
+            let (bx, by) = (wx - c(qx) * tb, wy - c(qy));
+            let d = (ax * ax + ay * ay).min(bx * bx + by * by);
+            // k = sign(q.y) = −1.
+            let s = (-(wx * c(qy) - wy * c(qx))).max(-(wy - c(qy)));
+            d.sqrt() * s.sign_nonzero()
+        }
+    }
+}
+
+/// Inigo Quilez's exact octahedron, branch-free: the three "which face region" cases become masks.
+#[inline]
+fn octahedron_distance<T: Real>(p: V3<T>, s: T) -> T {
+    let p = p.abs();
+    let m = p.x + p.y + p.z - s;
+    let three = T::splat(3.0);
+    let cx = (three * p.x).lt(m);
+    let cy = (three * p.y).lt(m);
+    let cz = (three * p.z).lt(m);
+    // q = p.xyz | p.yzx | p.zxy, first case that holds.
+    let q = V3::select(cx, p, V3::select(cy, V3::new(p.y, p.z, p.x), V3::new(p.z, p.x, p.y)));
+    let k = (T::splat(0.5) * (q.z - q.y + s)).clamp(T::zero(), s);
+    let edge = V3::new(q.x, q.y - s + k, q.z - k).length();
+    T::select(cx | cy | cz, edge, m * T::splat(0.577_350_269_189_625_8))
+}

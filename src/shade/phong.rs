@@ -1,0 +1,68 @@
+//! The article's Phong model, to the letter: no light where L·N < 0, no specular where R·V < 0.
+
+use crate::lanes::{Real, V3};
+use crate::sdf::Material;
+use glam::DVec3;
+
+/// A point light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    /// Position.
+    pub pos: DVec3,
+    /// Intensity per channel.
+    pub intensity: DVec3,
+}
+
+/// Everything lighting needs besides the surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lighting {
+    /// Ambient light (multiplies the material's `ka`).
+    pub ambient: DVec3,
+    /// Point lights.
+    pub lights: Vec<Light>,
+    /// Soft-shadow hardness `k` (None: no shadows).
+    pub shadows: Option<f64>,
+    /// Ambient-occlusion strength (None: none).
+    pub ao: Option<f64>,
+}
+
+/// Colour of `material` at hit points `p` with normals `n`, seen from `eye`. `shadow(i)` gives the
+/// light-`i` visibility per lane and `occlusion` scales the ambient term.
+#[inline]
+pub fn shade_material<T: Real>(
+    material: &Material,
+    lighting: &Lighting,
+    p: V3<T>,
+    n: V3<T>,
+    eye: V3<T>,
+    occlusion: T,
+    mut shadow: impl FnMut(usize, &V3<T>) -> T,
+) -> V3<T> {
+    let (ka, kd, ks, alpha) = match material {
+        Material::Unlit(c) => return V3::splat(*c),
+        Material::Phong { ka, kd, ks, shininess } => (V3::splat(*ka), V3::splat(*kd), V3::splat(*ks), *shininess),
+        Material::NormalPhong { ks, shininess } => {
+            let half = T::splat(0.5);
+            let c = V3::new((n.x + T::one()) * half, (n.y + T::one()) * half, (n.z + T::one()) * half);
+            (c, c, V3::splat(*ks), *shininess)
+        }
+    };
+    let zero = T::zero();
+    let mut colour = V3::<T>::splat(lighting.ambient).mul_elem(ka) * occlusion;
+    let v = (eye - p).normalize_or_zero();
+    let alpha = T::splat(alpha);
+    for (i, light) in lighting.lights.iter().enumerate() {
+        let l = (V3::<T>::splat(light.pos) - p).normalize_or_zero();
+        // R = reflect(−L, N) = −L + 2(N·L)N.
+        let dot_ln = l.dot(n);
+        let r = (n * (T::splat(2.0) * dot_ln) - l).normalize_or_zero();
+        let dot_rv = r.dot(v);
+        let lit = dot_ln.ge(zero);
+        let spec = T::select(lit & dot_rv.ge(zero), dot_rv.powf(alpha), zero);
+        let diff = T::select(lit, dot_ln, zero);
+        let vis = if T::any(lit) { shadow(i, &l) } else { T::one() };
+        let term = kd * diff + ks * spec;
+        colour = colour + term.mul_elem(V3::splat(light.intensity)) * vis;
+    }
+    colour
+}
