@@ -86,6 +86,12 @@ pub trait Real:
     fn clamp(self, lo: Self, hi: Self) -> Self {
         self.max(lo).min(hi)
     }
+    /// Clamps to ±1e30 so that later differences of huge distances stay finite; NaN passes through
+    /// (the constant is the first operand, so the `a < b ? a : b` rule returns the NaN).
+    #[inline]
+    fn clamp_huge(self) -> Self {
+        Self::splat(1e30).min(Self::splat(-1e30).max(self))
+    }
     /// −1 where negative, +1 elsewhere (the sign GLSL's `sign` gives away from zero).
     #[inline]
     fn sign_nonzero(self) -> Self {

@@ -108,6 +108,17 @@ impl Frame {
     pub fn is_hit(&self, i: usize) -> bool {
         self.depth[i].is_finite()
     }
+    /// Encodes the colour buffer as a PNG into `w`.
+    pub fn write_png<W: std::io::Write + std::io::Seek>(&self, w: &mut W) -> Result<(), image::ImageError> {
+        image::write_buffer_with_format(
+            w,
+            &self.rgba,
+            self.width,
+            self.height,
+            image::ExtendedColorType::Rgba8,
+            image::ImageFormat::Png,
+        )
+    }
     /// Writes the colour buffer as a PNG.
     pub fn save_png(&self, path: &Path) -> Result<(), image::ImageError> {
         image::save_buffer_with_format(

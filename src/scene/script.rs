@@ -462,6 +462,9 @@ fn describe(mut e: EvalAltResult) -> (Position, String) {
                 let msg = v.clone().into_string().unwrap_or_else(|_| v.to_string());
                 return (pos, msg);
             }
+            EvalAltResult::ErrorStackOverflow(pos) => {
+                return (pos, "function calls nested too deeply (endless recursion?)".to_string());
+            }
             EvalAltResult::ErrorTooManyOperations(pos) => {
                 return (pos, "script exceeded its operation limit (an endless loop?)".to_string());
             }

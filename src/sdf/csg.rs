@@ -100,6 +100,8 @@ impl Sdf {
 /// so it keeps their Lipschitz constant; it lies at most `k/4` below `min(a, b)`.
 #[inline]
 pub(crate) fn smooth_min<T: Real>(a: T, b: T, k: T, inv_k: T) -> T {
+    // Overflowed (infinite) inputs would make b − a NaN.
+    let (a, b) = (a.clamp_huge(), b.clamp_huge());
     let half = T::splat(0.5);
     let h = (half + half * (b - a) * inv_k).clamp(T::zero(), T::one());
     T::mix(b, a, h) - k * h * (T::one() - h)

@@ -97,6 +97,7 @@ pub(crate) fn bend_point<T: Real>(p: V3<T>, k: f64) -> (V3<T>, T) {
 /// needs no division by k) and is itself 1-Lipschitz.
 #[inline]
 pub(crate) fn warp_correct<T: Real>(f: T, rho: T, k: f64) -> T {
+    let (f, rho) = (f.clamp_huge(), rho.clamp_huge());
     let k = T::splat(k.abs());
     let a = T::one() + k * rho;
     let two = T::splat(2.0);

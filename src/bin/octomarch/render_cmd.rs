@@ -17,10 +17,18 @@ pub fn parse_backend(s: &str) -> Result<Backend, Failure> {
 }
 
 /// Writes a PNG through a temporary file and a rename, so a failure never clobbers what was there.
+/// An existing target that is not a regular file (a pipe, `/dev/stdout`) is written in place.
 pub fn write_png(frame: &Frame, path: &str) -> Result<(), Failure> {
     let target = Path::new(path);
     if path.is_empty() || target.is_dir() {
         return Err(Failure::input(format!("-o: '{path}' is not a file path")));
+    }
+    if target.exists() && !target.is_file() {
+        let mut bytes = Vec::new();
+        frame
+            .write_png(&mut std::io::Cursor::new(&mut bytes))
+            .map_err(|e| Failure::runtime(format!("cannot encode PNG: {e}")))?;
+        return std::fs::write(target, bytes).map_err(|e| Failure::runtime(format!("cannot write {path}: {e}")));
     }
     let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !dir.is_dir() {

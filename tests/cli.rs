@@ -1,0 +1,138 @@
+//! The command line: JSON fields other tools read, exit codes, and that bad input writes nothing.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn octomarch(args: &[&str], dir: &std::path::Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_octomarch")).args(args).current_dir(dir).output().expect("binary runs")
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("octomarch-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.trim().lines().count(), 1, "exactly one JSON line on stdout: {text}");
+    serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("bad JSON {text}: {e}"))
+}
+
+#[test]
+fn render_json_has_the_documented_fields() {
+    let d = tempdir("render");
+    let out = octomarch(&["render", "part6", "--time", "3.44", "--size", "160x90", "-o", "p6.png", "--json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    for f in [
+        "width",
+        "height",
+        "time",
+        "backend",
+        "threads",
+        "ms",
+        "rays",
+        "hits",
+        "steps",
+        "steps_per_ray",
+        "sdf_evals",
+        "lane_utilization",
+        "nan_pixels",
+        "output",
+    ] {
+        assert!(v.get(f).is_some(), "render --json lacks {f}: {v}");
+    }
+    assert_eq!(v["rays"], 160 * 90);
+    assert_eq!(v["nan_pixels"], 0);
+    assert!(v["hits"].as_u64().unwrap() > 100);
+    let img = image::open(d.join("p6.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (160, 90));
+    for view in ["depth", "steps", "normals"] {
+        let out = octomarch(
+            &["render", "part3", "--size", "64x36", "--view", view, "--backend", "scalar", "-o", "v.png"],
+            &d,
+        );
+        assert!(out.status.success(), "--view {view}");
+    }
+}
+
+#[test]
+fn bench_json_reports_backends_and_ratios() {
+    let d = tempdir("bench");
+    let out = octomarch(&["bench", "part4", "--size", "96x54", "--frames", "2", "--json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    for f in ["width", "height", "frames", "results", "simd_speedup", "thread_scaling"] {
+        assert!(v.get(f).is_some(), "bench --json lacks {f}: {v}");
+    }
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 3);
+    for r in results {
+        for f in ["backend", "threads", "ms_median", "ms_min"] {
+            assert!(r.get(f).is_some(), "bench result lacks {f}");
+        }
+    }
+}
+
+#[test]
+fn scenes_lists_the_builtins() {
+    let out = octomarch(&["scenes"], &std::env::temp_dir());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for n in ["part1", "part2", "part3", "part4", "part5", "part6", "showcase"] {
+        assert!(text.contains(n), "scenes lacks {n}");
+    }
+}
+
+#[test]
+fn version_states_the_simd_level() {
+    let out = octomarch(&["--version"], &std::env::temp_dir());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && text.contains("simd: "), "{text}");
+    assert!(text.contains(octomarch::simd_level()));
+    let v = json(&octomarch(&["render", "part1", "--size", "8x8", "-o", "/dev/null", "--json"], &std::env::temp_dir()));
+    assert_eq!(v["simd"], octomarch::simd_level());
+}
+
+/// Bad input: exit 2, one `error:` line with the location, and the existing output untouched.
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let d = tempdir("bad");
+    std::fs::write(d.join("keep.png"), b"precious").unwrap();
+    let cases: &[(&str, &str)] = &[
+        ("sphere(-1.0)", "bad.rhai:1:1: sphere: radius"),
+        ("sphere(0.0/0.0)", "bad.rhai:1:1: sphere: radius"),
+        ("sphere(1.0).scale(0.0)", "bad.rhai:1:13: scale: factor"),
+        ("sphere(1.0", "bad.rhai:"),
+        ("loop { }", "bad.rhai:1:"),
+    ];
+    for (src, want) in cases {
+        std::fs::write(d.join("bad.rhai"), src).unwrap();
+        let out = octomarch(&["render", "bad.rhai", "-o", "keep.png", "--size", "32x32"], &d);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{src}: {err}");
+        assert_eq!(err.lines().count(), 1, "{src}: one line expected: {err}");
+        assert!(err.starts_with("error: ") && err.contains(want), "{src}: {err}");
+        assert_eq!(std::fs::read(d.join("keep.png")).unwrap(), b"precious", "{src} clobbered the output");
+    }
+    for args in [
+        &["render", "missing.rhai"][..],
+        &["render", "part1", "--size", "0x10"],
+        &["render", "part1", "--size", "100000x100000"],
+        &["render", "part1", "--size", "big"],
+        &["render", "part1", "--time", "NaN"],
+        &["render", "part1", "--backend", "quantum"],
+        &["render", "part1", "--view", "xray"],
+        &["render", "part1", "--threads", "5000"],
+        &["render", "part1", "--size", "8x8", "-o", "/no/such/dir/x.png"],
+        &["bench", "part1", "--frames", "0"],
+        &["frobnicate"],
+    ] {
+        let out = octomarch(args, &d);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("error"), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+    assert_eq!(std::fs::read(d.join("keep.png")).unwrap(), b"precious");
+}

@@ -1,0 +1,68 @@
+//! Whole frames: the SIMD backend against the scalar backend (the oracle) and against the f64
+//! reference renderer, for all six of the article's parts at the times its embeds show.
+
+mod common;
+
+use common::{hit_mismatch, psnr};
+use octomarch::render::Prepared;
+use octomarch::{Backend, Frame, RenderOptions, View, load_scene, render};
+
+const PARTS: [(&str, f64); 6] =
+    [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];
+
+fn frame(scene: &str, t: f64, backend: Backend) -> Frame {
+    let scene = load_scene(scene, t).expect("built-in scene loads");
+    render(&scene, &RenderOptions { width: 640, height: 360, backend, view: View::Color })
+}
+
+#[test]
+fn simd_frames_match_scalar_frames() {
+    for (name, t) in PARTS {
+        let (scalar, simd) = (frame(name, t, Backend::Scalar), frame(name, t, Backend::Simd));
+        let (mismatch, db) = (hit_mismatch(&scalar, &simd), psnr(&scalar.rgba, &simd.rgba));
+        eprintln!("{name}: hit mismatch {:.4} %, PSNR {db:.1} dB", mismatch * 100.0);
+        assert!(mismatch <= 0.001, "{name}: hit masks differ on {:.3} % of pixels", mismatch * 100.0);
+        assert!(db >= 45.0, "{name}: PSNR {db:.1} dB < 45");
+        assert!(simd.stats.hits > 1000, "{name}: the shape should be in view");
+        assert_eq!(simd.stats.nan_pixels, 0);
+    }
+}
+
+#[test]
+fn simd_frames_match_the_f64_renderer() {
+    for (name, t) in PARTS {
+        let scene = load_scene(name, t).unwrap();
+        let opts = RenderOptions::new(640, 360);
+        let mut reference = Frame::new(640, 360);
+        Prepared::<f64>::new(&scene).render_into(&opts, &mut reference);
+        let simd = frame(name, t, Backend::Simd);
+        let (mismatch, db) = (hit_mismatch(&reference, &simd), psnr(&reference.rgba, &simd.rgba));
+        eprintln!("{name}: vs f64 hit mismatch {:.4} %, PSNR {db:.1} dB", mismatch * 100.0);
+        assert!(mismatch <= 0.001 && db >= 45.0, "{name}: {:.3} % mismatch, {db:.1} dB", mismatch * 100.0);
+    }
+}
+
+/// The article's pictures, checked by what they must show: Part 1 is pure red on black, the
+/// sphere's silhouette has the radius the camera implies, and Part 6's nut is centred.
+#[test]
+fn article_pictures_have_the_right_geometry() {
+    let p1 = frame("part1", 10.0, Backend::Simd);
+    let colours: std::collections::BTreeSet<[u8; 4]> = p1.rgba.chunks(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
+    assert_eq!(colours, [[0, 0, 0, 255], [255, 0, 0, 255]].into_iter().collect());
+    // Unit sphere at distance 5 under the article's true 23.4° vertical FOV: the silhouette's
+    // angular radius is asin(1/5), i.e. tan(asin(0.2)) / tan(11.7°) of the half height.
+    let half = 180.0;
+    let expect = (0.2f64.asin().tan() / (octomarch::article_fov_y().to_radians() / 2.0).tan()) * half;
+    let row = 180 * 640;
+    let hits = (0..640).filter(|&x| p1.is_hit(row + x)).count() as f64;
+    assert!((hits / 2.0 - expect).abs() < 1.5, "silhouette radius {} px, expected {expect:.1}", hits / 2.0);
+    let p6 = frame("part6", 3.44, Backend::Simd);
+    let (mut sx, mut n) = (0.0, 0.0);
+    for i in 0..p6.depth.len() {
+        if p6.is_hit(i) {
+            sx += (i % 640) as f64;
+            n += 1.0;
+        }
+    }
+    assert!((sx / n - 320.0).abs() < 20.0, "part6 centroid x = {}", sx / n);
+}

@@ -1,0 +1,149 @@
+//! The scene language: every vocabulary item of DESIGN §3, and the errors of bad scripts.
+
+use octomarch::compile::compile;
+use octomarch::march::{EpsilonMode, NormalMode};
+use octomarch::scene::ScriptLimits;
+use octomarch::sdf::simplify;
+use octomarch::{DVec3, Material, Scene, V3, dvec3, run_script};
+
+fn scene(src: &str) -> Scene {
+    run_script(src, "test.rhai", 0.0, ScriptLimits::default()).unwrap_or_else(|e| panic!("{src}: {e}"))
+}
+
+fn dist(src: &str, p: DVec3) -> f64 {
+    let s = scene(src);
+    compile::<f64>(&simplify(&s.sdf))(&V3::new(p.x, p.y, p.z))
+}
+
+fn err(src: &str) -> String {
+    run_script(src, "bad.rhai", 0.0, ScriptLimits::default()).map(|_| ()).expect_err(src).to_string()
+}
+
+fn close(a: f64, b: f64) {
+    assert!((a - b).abs() < 1e-9, "{a} != {b}");
+}
+
+#[test]
+fn primitives() {
+    let o = DVec3::ZERO;
+    close(dist("sphere(2)", o), -2.0);
+    close(dist("box(1, 2, 3)", dvec3(0.0, 3.0, 0.0)), 1.0);
+    close(dist("box(vec3(1, 2, 3))", dvec3(0.0, 0.0, 4.0)), 1.0);
+    close(dist("cube(1.5)", dvec3(2.5, 0.0, 0.0)), 1.0);
+    close(dist("round_box(vec3(1, 1, 1), 0.25)", dvec3(2.0, 0.0, 0.0)), 1.0);
+    close(dist("cylinder(0.5, 2)", dvec3(0.0, 3.0, 0.0)), 1.0);
+    close(dist("capsule(vec3(0, 0, 0), vec3(0, 2, 0), 0.5)", dvec3(0.0, 4.0, 0.0)), 1.5);
+    close(dist("torus(2, 0.5)", dvec3(2.0, 1.5, 0.0)), 1.0);
+    close(dist("plane(vec3(0, 1, 0), -1)", o), 1.0);
+    close(dist("octahedron(1)", dvec3(2.0, 0.0, 0.0)), 1.0);
+    close(dist("ellipsoid(vec3(1, 2, 3))", dvec3(2.0, 0.0, 0.0)), 1.0);
+    close(dist("cone(0.5, 1)", dvec3(0.0, 2.0, 0.0)), 1.0);
+}
+
+#[test]
+fn csg_functions_methods_and_operators_agree() {
+    let p = dvec3(0.5, 0.2, 0.1);
+    let a = "sphere(1)";
+    let b = "box(0.6, 0.6, 0.6).translate(0.8, 0, 0)";
+    for (f, m, op) in [("union", "union", "|"), ("intersect", "intersect", "&"), ("difference", "difference", "-")] {
+        let v = dist(&format!("{f}({a}, {b})"), p);
+        close(dist(&format!("{a}.{m}({b})"), p), v);
+        close(dist(&format!("{a} {op} {b}"), p), v);
+    }
+    for f in ["smooth_union", "smooth_intersect", "smooth_difference"] {
+        close(dist(&format!("{f}({a}, {b}, 0.3)"), p), dist(&format!("{a}.{f}({b}, 0.3)"), p));
+    }
+    assert!(dist("smooth_union(sphere(1), sphere(1).translate(1.5, 0, 0), 0.5)", dvec3(0.75, 0.66, 0.0)) < 0.0);
+}
+
+#[test]
+fn transforms_and_domain_operations() {
+    close(dist("sphere(1).translate(3, 0, 0)", dvec3(3.0, 0.0, 0.0)), -1.0);
+    close(dist("sphere(1).translate(vec3(0, 3, 0))", dvec3(0.0, 3.0, 0.0)), -1.0);
+    // rotate_y(a) turns the shape by a about +Y (glam's from_rotation_y): +X goes to −Z.
+    let bar = "box(2, 0.1, 0.1)";
+    close(dist(&format!("{bar}.rotate_y(PI / 2)"), dvec3(0.0, 0.0, -1.9)), -0.1);
+    close(dist(&format!("{bar}.rotate_z(PI / 2)"), dvec3(0.0, 1.9, 0.0)), -0.1);
+    close(dist(&format!("box(0.1, 2, 0.1).rotate_x(PI / 2)"), dvec3(0.0, 0.0, 1.9)), -0.1);
+    close(dist(&format!("{bar}.rotate(vec3(0, 1, 0), PI / 2)"), dvec3(0.0, 0.0, -1.9)), -0.1);
+    close(dist("sphere(1).scale(2)", dvec3(3.0, 0.0, 0.0)), 1.0);
+    assert!(dist("sphere(1).scale(2, 1, 1)", dvec3(1.9, 0.0, 0.0)) < 0.0);
+    assert!(dist("sphere(1).scale(vec3(2, 1, 1))", dvec3(0.0, 1.1, 0.0)) > 0.0);
+    close(dist("sphere(0.2).repeat(1, 0, 0)", dvec3(3.0, 0.0, 0.0)), -0.2);
+    close(dist("sphere(0.2).repeat(vec3(1, 1, 1))", dvec3(-2.0, 5.0, 1.0)), -0.2);
+    close(dist("sphere(0.2).repeat(2)", dvec3(4.0, 2.0, -2.0)), -0.2);
+    close(dist("sphere(0.5).translate(1, 0, 0).mirror_x()", dvec3(-1.0, 0.0, 0.0)), -0.5);
+    close(dist("sphere(1).round(0.5)", DVec3::ZERO), -1.5);
+    close(dist("sphere(1).shell(0.1)", DVec3::ZERO), 0.9);
+    close(dist("box(1, 1, 1).twist(0.0)", dvec3(2.0, 0.0, 0.0)), 1.0);
+    assert!(dist("box(0.5, 2, 0.1).twist(1)", dvec3(0.0, 1.5, 0.0)) < 0.0);
+    assert!(dist("box(2, 0.1, 0.5).bend(0.5)", dvec3(0.0, 0.0, 0.0)) < 0.0);
+}
+
+#[test]
+fn materials_and_scene_settings() {
+    let s = scene(
+        r#"scene(sphere(1).material(unlit(vec3(1, 0, 0))) | cube(0.5).material(phong(0.1, vec3(0.5, 0.5, 0.5), 1, 8)))
+            .camera(vec3(0, 0, 5), vec3(0, 0, 0), 40)
+            .camera(vec3(0, 1, 5), vec3(0, 0, 0), vec3(0, 1, 0), 30)
+            .ambient(0.25).light(vec3(1, 2, 3), 0.5).light(vec3(-1, 2, 3), vec3(0.1, 0.2, 0.3))
+            .background(vec3(0.1, 0.2, 0.3)).shadows(8).ao(0.5).material(normal_phong(vec3(1, 1, 1), 10))
+            .march(#{ max_steps: 100, epsilon: 0.5, epsilon_mode: "pixel", min_dist: 0.1, max_dist: 50,
+                      omega: 1.2, normals: "tetra", normal_epsilon: 0.001 })"#,
+    );
+    assert_eq!(s.camera.eye, dvec3(0.0, 1.0, 5.0));
+    assert_eq!(s.camera.fov_y, 30.0);
+    assert_eq!(s.lighting.ambient, DVec3::splat(0.25));
+    assert_eq!(s.lighting.lights.len(), 2, "explicit lights replace the defaults");
+    assert_eq!(s.lighting.lights[1].intensity, dvec3(0.1, 0.2, 0.3));
+    assert_eq!(s.background, dvec3(0.1, 0.2, 0.3));
+    assert_eq!((s.lighting.shadows, s.lighting.ao), (Some(8.0), Some(0.5)));
+    assert_eq!(s.default_material, Material::NormalPhong { ks: DVec3::ONE, shininess: 10.0 });
+    let m = s.march;
+    assert_eq!((m.max_steps, m.epsilon, m.epsilon_mode), (100, 0.5, EpsilonMode::Pixel));
+    assert_eq!(
+        (m.min_dist, m.max_dist, m.omega, m.normals, m.normal_epsilon),
+        (0.1, 50.0, 1.2, NormalMode::Tetra, 0.001)
+    );
+}
+
+#[test]
+fn time_pi_and_bare_sdf_results() {
+    let s = run_script("sphere(1).translate(t, 0, 0)", "t.rhai", 2.5, ScriptLimits::default()).unwrap();
+    let f = compile::<f64>(&s.sdf);
+    assert!((f(&V3::new(2.5, 0.0, 0.0)) + 1.0).abs() < 1e-12);
+    assert!((dist("sphere(PI)", DVec3::ZERO) + std::f64::consts::PI).abs() < 1e-12);
+    // A bare Sdf gets the default camera, which frames it.
+    let bare = scene("cube(1)");
+    assert!((bare.camera.target - DVec3::ZERO).length() < 1e-9 && bare.camera.eye.length() > 2.0);
+    // Loops and functions work (a 400-node union built in a loop).
+    let many = scene("let u = sphere(0.1); for i in 0..400 { u = u | sphere(0.1).translate(i * 0.3, 0, 0); } u");
+    assert_eq!(simplify(&many.sdf).children().len(), 401);
+}
+
+#[test]
+fn bad_scripts_give_located_one_line_errors() {
+    for (src, want) in [
+        ("sphere(-1.0)", "bad.rhai:1:1: sphere: radius must be a positive finite number, got -1.0"),
+        ("sphere(0.0/0.0)", "bad.rhai:1:1: sphere: radius must be"),
+        (
+            "let a = 1;\nsphere(1.0).scale(0.0)",
+            "bad.rhai:2:13: scale: factor must be a positive finite number, got 0.0",
+        ),
+        ("sphere(1.0", "bad.rhai:1:"),
+        ("loop { }", "operation limit"),
+        ("fn f(x) { f(x + 1) } f(0)", "bad.rhai:1:"),
+        ("42", "must end with a Scene or an Sdf"),
+        ("sphere(\"big\")", "sphere: expected a number"),
+        ("scene(sphere(1)).march(#{ foo: 1 })", "unknown setting 'foo'"),
+        ("scene(sphere(1)).march(#{ omega: 3 })", "march: omega must be"),
+        ("scene(sphere(1)).camera(vec3(0,0,0), vec3(0,0,0), 40)", "eye and target must differ"),
+        ("let a = sphere(1); for i in 0..30 { a = a | a; } a", "scene too large"),
+        ("cube(1).repeat(1, 0, 0)", "repeat: period.x must be"),
+        ("box(1, 2)", "bad.rhai:1:1:"),
+    ] {
+        let e = err(src);
+        assert!(e.contains(want), "{src:?}: got {e:?}, wanted {want:?}");
+        assert!(!e.contains('\n'), "{src:?}: error is not one line: {e:?}");
+    }
+}
