@@ -64,7 +64,7 @@ fn transforms_and_domain_operations() {
     let bar = "box(2, 0.1, 0.1)";
     close(dist(&format!("{bar}.rotate_y(PI / 2)"), dvec3(0.0, 0.0, -1.9)), -0.1);
     close(dist(&format!("{bar}.rotate_z(PI / 2)"), dvec3(0.0, 1.9, 0.0)), -0.1);
-    close(dist(&format!("box(0.1, 2, 0.1).rotate_x(PI / 2)"), dvec3(0.0, 0.0, 1.9)), -0.1);
+    close(dist("box(0.1, 2, 0.1).rotate_x(PI / 2)", dvec3(0.0, 0.0, 1.9)), -0.1);
     close(dist(&format!("{bar}.rotate(vec3(0, 1, 0), PI / 2)"), dvec3(0.0, 0.0, -1.9)), -0.1);
     close(dist("sphere(1).scale(2)", dvec3(3.0, 0.0, 0.0)), 1.0);
     assert!(dist("sphere(1).scale(2, 1, 1)", dvec3(1.9, 0.0, 0.0)) < 0.0);

@@ -138,8 +138,11 @@ fn repeat<T: Real>(child: &Sdf, period: DVec3) -> Eval<T> {
     })
 }
 
+/// A compiled map from a point to the point a node evaluates its child at.
+pub(crate) type PointMap<T> = Box<dyn Fn(&V3<T>) -> V3<T> + Send + Sync>;
+
 /// For a node with one child, the point at which it evaluates that child.
-pub(crate) fn point_map<T: Real>(s: &Sdf) -> Box<dyn Fn(&V3<T>) -> V3<T> + Send + Sync> {
+pub(crate) fn point_map<T: Real>(s: &Sdf) -> PointMap<T> {
     match s.node() {
         Node::Rigid { rot, offset, .. } => {
             let off = V3::<T>::splat(*offset);

@@ -98,10 +98,8 @@ fn vec_arg(d: &Dynamic, what: &str, splat: bool) -> Rr<DVec3> {
     if let Some(v) = d.clone().try_cast::<DVec3>() {
         return Ok(v);
     }
-    if splat {
-        if let Ok(s) = num(d, what) {
-            return Ok(DVec3::splat(s));
-        }
+    if splat && let Ok(s) = num(d, what) {
+        return Ok(DVec3::splat(s));
     }
     fail(format!("{what}: expected a vec3{}, got {}", if splat { " or a number" } else { "" }, d.type_name()))
 }

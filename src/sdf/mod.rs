@@ -16,7 +16,7 @@ mod transform;
 pub use bounds::Aabb;
 pub use csg::Blend;
 pub use error::{MAX_PARAM, SdfError};
-pub use material::Material;
+pub use material::{Material, Rgb};
 pub use primitives::{box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere, torus};
 pub use simplify::simplify;
 

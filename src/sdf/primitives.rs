@@ -64,7 +64,7 @@ pub fn torus(major: f64, minor: f64) -> Result<Sdf, SdfError> {
 pub fn plane(normal: impl Into<DVec3>, offset: f64) -> Result<Sdf, SdfError> {
     let n = finite3("plane", "normal", normal.into())?;
     let len = n.length();
-    if !(len > 1e-12) {
+    if len.is_nan() || len <= 1e-12 {
         return Err(invalid("plane", "normal", n.to_array(), "a non-zero vector"));
     }
     Ok(prim(Primitive::Plane { normal: n / len, offset: finite("plane", "offset", offset)? }))

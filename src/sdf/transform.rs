@@ -33,7 +33,7 @@ impl Sdf {
         let axis = finite3("rotate", "axis", axis.into())?;
         let a = finite("rotate", "angle", a)?;
         let len = axis.length();
-        if !(len > 1e-12) {
+        if len.is_nan() || len <= 1e-12 {
             return Err(invalid("rotate", "axis", axis.to_array(), "a non-zero vector"));
         }
         Ok(self.rigid(DMat3::from_axis_angle(axis / len, a), DVec3::ZERO))
