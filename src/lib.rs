@@ -29,6 +29,7 @@ pub mod render;
 pub mod scene;
 pub mod sdf;
 pub mod shade;
+pub mod window;
 
 pub use camera::{Camera, RayGen, article_fov_y};
 pub use lanes::{Real, V3, Vec3x8, f32x8, simd_level};

@@ -18,7 +18,7 @@ fn packet_shape<T: Real>() -> (usize, usize) {
 
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn render_band<T: Real>(
-    p: &Prepared<'_, T>,
+    p: &Prepared<T>,
     rays: &RayGen,
     params: &MarchParams<T>,
     view: View,
@@ -32,7 +32,7 @@ pub(crate) fn render_band<T: Real>(
 ) -> Stats {
     let (pw, ph) = packet_shape::<T>();
     let mut stats = Stats::default();
-    let scene = p.scene;
+    let scene = &p.scene;
     let march_s = &scene.march;
     let origin = V3::<T>::splat(rays.eye);
     for py in (0..rows).step_by(ph) {
@@ -113,7 +113,7 @@ pub(crate) fn render_band<T: Real>(
 }
 
 /// Shades the hit lanes of a packet: material lookup, then each material present in the packet.
-fn shade<T: Real>(p: &Prepared<'_, T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
+fn shade<T: Real>(p: &Prepared<T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
     let lighting = &p.scene.lighting;
     let lanes = T::LANES as u64;
     let ids = p.materials.as_ref().map(|m| {

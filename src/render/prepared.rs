@@ -13,9 +13,9 @@ use rayon::prelude::*;
 pub(crate) const BAND_ROWS: usize = 8;
 
 /// A scene compiled for lane type `T` (`f32`: scalar, `f32x8`: SIMD, `f64`: reference).
-pub struct Prepared<'s, T: Real> {
-    /// The scene it was compiled from.
-    pub scene: &'s Scene,
+pub struct Prepared<T: Real> {
+    /// The scene it was compiled from (a cheap clone: the tree is shared).
+    pub scene: Scene,
     /// Distance.
     pub dist: Eval<T>,
     /// Material lookup, when the scene has more than one material.
@@ -28,9 +28,9 @@ pub struct Prepared<'s, T: Real> {
     pub needs_normals: bool,
 }
 
-impl<'s, T: Real> Prepared<'s, T> {
+impl<T: Real> Prepared<T> {
     /// Simplifies and compiles `scene`'s tree for `T`.
-    pub fn new(scene: &'s Scene) -> Self {
+    pub fn new(scene: &Scene) -> Self {
         let tree = simplify(&scene.sdf);
         let mut table = MaterialTable::default();
         let materials = compile_materials::<T>(&tree, &scene.default_material, &mut table);
@@ -39,7 +39,7 @@ impl<'s, T: Real> Prepared<'s, T> {
         let (abs, rel) = scene.march.epsilon_terms(std::f64::consts::PI);
         let slack = abs + rel * scene.march.max_dist + 1e-6;
         Prepared {
-            scene,
+            scene: scene.clone(),
             dist: compile::<T>(&tree),
             materials,
             table,

@@ -5,7 +5,7 @@ mod builtin;
 mod script;
 
 pub use builtin::{BUILTIN_SCENES, builtin_source};
-pub use script::{ScriptError, ScriptLimits, load_scene, run_script};
+pub use script::{SceneScript, ScriptError, ScriptLimits, load_scene, load_script, run_script, scene_source};
 
 use crate::camera::Camera;
 use crate::march::MarchSettings;

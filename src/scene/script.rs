@@ -406,42 +406,75 @@ fn apply_march(s: &mut Scene, m: &Map) -> Rr<()> {
     Ok(())
 }
 
+/// A parsed scene script, ready to be evaluated at any time `t` without parsing again.
+pub struct SceneScript {
+    engine: Engine,
+    ast: rhai::AST,
+    file: String,
+}
+
+impl SceneScript {
+    /// Parses `source` (named `file` in messages).
+    pub fn parse(source: &str, file: &str, limits: ScriptLimits) -> Result<SceneScript, ScriptError> {
+        let err = |line: Option<usize>, col: Option<usize>, message: String| ScriptError {
+            file: file.to_string(),
+            line,
+            col,
+            message,
+        };
+        if source.len() > limits.max_source {
+            return Err(err(None, None, format!("script larger than {} bytes", limits.max_source)));
+        }
+        let engine = engine(limits);
+        let ast = engine.compile(source).map_err(|e| {
+            let pos = e.1;
+            err(pos.line(), pos.position(), e.0.to_string())
+        })?;
+        Ok(SceneScript { engine, ast, file: file.to_string() })
+    }
+
+    /// Runs the script with `t` set and returns its scene.
+    pub fn eval(&self, t: f64) -> Result<Scene, ScriptError> {
+        let err = |line: Option<usize>, col: Option<usize>, message: String| ScriptError {
+            file: self.file.clone(),
+            line,
+            col,
+            message,
+        };
+        if !t.is_finite() {
+            return Err(err(None, None, format!("time must be finite, got {t}")));
+        }
+        let mut scope = Scope::new();
+        scope.push_constant("t", t);
+        scope.push_constant("PI", std::f64::consts::PI);
+        scope.push_constant("ARTICLE_FOV", crate::camera::article_fov_y());
+        let value: Dynamic = self.engine.eval_ast_with_scope(&mut scope, &self.ast).map_err(|e| {
+            let (pos, msg) = describe(*e);
+            err(pos.line(), pos.position(), msg)
+        })?;
+        let type_name = value.type_name().to_string();
+        if let Some(s) = value.clone().try_cast::<Scene>() {
+            return Ok(s);
+        }
+        if let Some(s) = value.try_cast::<Sdf>() {
+            return Ok(Scene::new(s));
+        }
+        Err(err(None, None, format!("the script must end with a Scene or an Sdf, but its value is {type_name}")))
+    }
+
+    /// Whether the scene changes with `t` (compared at two times), so a viewer knows whether to
+    /// re-evaluate it every frame.
+    pub fn is_animated(&self, t: f64) -> bool {
+        match (self.eval(t), self.eval(t + 0.731)) {
+            (Ok(a), Ok(b)) => format!("{a:?}") != format!("{b:?}"),
+            _ => true,
+        }
+    }
+}
+
 /// Runs `source` (named `file` in messages) at time `t` and returns its scene.
 pub fn run_script(source: &str, file: &str, t: f64, limits: ScriptLimits) -> Result<Scene, ScriptError> {
-    let err = |line: Option<usize>, col: Option<usize>, message: String| ScriptError {
-        file: file.to_string(),
-        line,
-        col,
-        message,
-    };
-    if source.len() > limits.max_source {
-        return Err(err(None, None, format!("script larger than {} bytes", limits.max_source)));
-    }
-    if !t.is_finite() {
-        return Err(err(None, None, format!("time must be finite, got {t}")));
-    }
-    let engine = engine(limits);
-    let ast = engine.compile(source).map_err(|e| {
-        let pos = e.1;
-        err(pos.line(), pos.position(), e.0.to_string())
-    })?;
-    let mut scope = Scope::new();
-    scope.push_constant("t", t);
-    scope.push_constant("PI", std::f64::consts::PI);
-    scope.push_constant("ARTICLE_FOV", crate::camera::article_fov_y());
-    let value: Dynamic = engine.eval_ast_with_scope(&mut scope, &ast).map_err(|e| {
-        let (pos, msg) = describe(*e);
-        err(pos.line(), pos.position(), msg)
-    })?;
-    let type_name = value.type_name().to_string();
-    if let Some(s) = value.clone().try_cast::<Scene>() {
-        return Ok(s);
-    }
-    if let Some(s) = value.try_cast::<Sdf>() {
-        return Ok(Scene::new(s));
-    }
-    let last = source.lines().count().max(1);
-    Err(err(Some(last), None, format!("the script must end with a Scene or an Sdf, but its value is {type_name}")))
+    SceneScript::parse(source, file, limits)?.eval(t)
 }
 
 /// The innermost position and a one-line message of a runtime error.
@@ -475,13 +508,13 @@ fn describe(mut e: EvalAltResult) -> (Position, String) {
     }
 }
 
-/// Loads a scene from a `.rhai` path or a built-in name.
-pub fn load_scene(name: &str, t: f64) -> Result<Scene, ScriptError> {
+/// Reads a scene's source: a built-in name or a `.rhai` path.
+pub fn scene_source(name: &str) -> Result<String, ScriptError> {
     if let Some(src) = super::builtin_source(name) {
-        return run_script(src, name, t, ScriptLimits::default());
+        return Ok(src.to_string());
     }
     let path = Path::new(name);
-    let source = std::fs::read_to_string(path).map_err(|e| ScriptError {
+    std::fs::read_to_string(path).map_err(|e| ScriptError {
         file: name.to_string(),
         line: None,
         col: None,
@@ -490,6 +523,15 @@ pub fn load_scene(name: &str, t: f64) -> Result<Scene, ScriptError> {
         } else {
             format!("cannot read scene: {e}")
         },
-    })?;
-    run_script(&source, name, t, ScriptLimits::default())
+    })
+}
+
+/// Parses a scene from a `.rhai` path or a built-in name.
+pub fn load_script(name: &str) -> Result<SceneScript, ScriptError> {
+    SceneScript::parse(&scene_source(name)?, name, ScriptLimits::default())
+}
+
+/// Loads a scene from a `.rhai` path or a built-in name, at time `t`.
+pub fn load_scene(name: &str, t: f64) -> Result<Scene, ScriptError> {
+    load_script(name)?.eval(t)
 }

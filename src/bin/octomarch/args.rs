@@ -21,6 +21,8 @@ pub enum Command {
     Render(RenderArgs),
     /// Time the backends on a scene, alternating them frame by frame.
     Bench(BenchArgs),
+    /// Open a real-time window (needs an X11 display; Xvfb works for headless runs).
+    Window(WindowArgs),
     /// List the built-in scenes.
     Scenes,
 }
@@ -67,6 +69,40 @@ pub struct BenchArgs {
     /// Frames per backend.
     #[arg(long, default_value_t = 7)]
     pub frames: usize,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct WindowArgs {
+    /// A `.rhai` file or a built-in scene name (see `octomarch scenes`).
+    #[arg(default_value = "part6")]
+    pub scene: String,
+    /// Window size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720")]
+    pub size: String,
+    /// Start time in seconds.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub time: f64,
+    /// Start with time frozen.
+    #[arg(long)]
+    pub pause: bool,
+    /// Adapt the render scale to hold this frame rate.
+    #[arg(long)]
+    pub target_fps: Option<f64>,
+    /// Cap the presentation rate (frames per second).
+    #[arg(long)]
+    pub max_fps: Option<f64>,
+    /// Exit after N rendered frames (each frame is rendered, even when nothing moves).
+    #[arg(long)]
+    pub frames: Option<u64>,
+    /// Write the last frame to this PNG on exit.
+    #[arg(long)]
+    pub screenshot: Option<String>,
+    /// Start with the on-screen overlay shown (Tab toggles it).
+    #[arg(long)]
+    pub overlay: bool,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

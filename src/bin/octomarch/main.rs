@@ -4,6 +4,7 @@
 mod args;
 mod bench;
 mod render_cmd;
+mod window_cmd;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -47,6 +48,7 @@ fn main() -> ExitCode {
         None => render_cmd::default_run(),
         Some(Command::Render(a)) => render_cmd::run(a),
         Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::Window(a)) => window_cmd::run(a),
         Some(Command::Scenes) => {
             for (name, about, _) in octomarch::scene::BUILTIN_SCENES {
                 println!("{name:10} {about}");

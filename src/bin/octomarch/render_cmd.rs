@@ -79,8 +79,19 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `octomarch` with no arguments: the default scene to `octomarch.png`.
+/// `octomarch` with no arguments: the window on the default scene, or with no display the default
+/// scene rendered to `octomarch.png`.
 pub fn default_run() -> Result<(), Failure> {
+    if octomarch::window::display_available() {
+        match crate::window_cmd::open_default() {
+            Err(f) if f.code == 2 && f.message.starts_with("no display") => {
+                eprintln!("octomarch: {}", f.message);
+            }
+            other => return other,
+        }
+    } else {
+        eprintln!("octomarch: no display (DISPLAY is not set), so no window");
+    }
     let args = RenderArgs {
         scene: SceneArgs { scene: "part6".into(), size: "1280x720".into(), time: 3.44 },
         output: "octomarch.png".into(),

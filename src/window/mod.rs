@@ -1,0 +1,402 @@
+//! The real-time window (minifb): continuous SIMD rendering on every core, an orbit camera, live
+//! reload of the scene file, views, render scale, a HUD in the title and an optional overlay, and
+//! a headless mode (`frames`, `screenshot`) for tests and benchmarks.
+
+mod font;
+mod orbit;
+
+pub use orbit::Orbit;
+
+use crate::lanes::f32x8;
+use crate::render::{Backend, Frame, Prepared, RenderOptions, View};
+use crate::scene::{Scene, SceneScript, ScriptError, load_script};
+use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
+use std::path::PathBuf;
+use std::time::{Duration, Instant, SystemTime};
+
+/// What to show and for how long.
+#[derive(Clone, Debug)]
+pub struct WindowConfig {
+    /// Scene file or built-in name.
+    pub scene: String,
+    /// Window size.
+    pub width: u32,
+    /// Window size.
+    pub height: u32,
+    /// Start time.
+    pub time: f64,
+    /// Start with time frozen.
+    pub pause: bool,
+    /// Adapt the render scale to hold this frame rate.
+    pub target_fps: Option<f64>,
+    /// Exit after this many rendered frames (every frame is rendered in this mode).
+    pub frames: Option<u64>,
+    /// Write the last rendered frame here on exit.
+    pub screenshot: Option<PathBuf>,
+    /// Cap on the presentation rate (None: as fast as it renders).
+    pub max_fps: Option<f64>,
+    /// Start with the on-screen overlay shown (Tab toggles it).
+    pub overlay: bool,
+}
+
+/// What a window session did.
+#[derive(Clone, Debug, Default)]
+pub struct WindowReport {
+    /// Frames rendered.
+    pub frames: u64,
+    /// Median frames per second over rendered frames (wall time between presents).
+    pub fps_median: f64,
+    /// Median render time per frame, ms.
+    pub ms_median: f64,
+    /// Where the last frame was written.
+    pub screenshot: Option<String>,
+    /// Successful reloads of the scene file.
+    pub reloads: u64,
+    /// Reloads that failed (the last good scene was kept).
+    pub reload_errors: u64,
+}
+
+/// Why the window could not run.
+#[derive(Debug)]
+pub enum WindowError {
+    /// No X11 display could be opened.
+    NoDisplay(String),
+    /// The scene did not load at start.
+    Script(ScriptError),
+    /// Writing the screenshot failed.
+    Io(String),
+}
+
+impl std::fmt::Display for WindowError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            WindowError::NoDisplay(e) => {
+                write!(f, "no display: cannot open a window ({e}); use `octomarch render` instead")
+            }
+            WindowError::Script(e) => write!(f, "{e}"),
+            WindowError::Io(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl From<ScriptError> for WindowError {
+    fn from(e: ScriptError) -> Self {
+        WindowError::Script(e)
+    }
+}
+
+/// Whether an X11 display is reachable (what `octomarch` with no arguments checks first).
+pub fn display_available() -> bool {
+    std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty())
+}
+
+/// The key list `H` prints.
+pub const KEYS: &str = "drag: orbit | wheel or +/-: zoom | WASD/QE: move | space: pause | R: reset camera | 1/2/3: scalar/simd/gpu | V: view | [ ]: render scale | P: screenshot | Tab: overlay | H: help | Esc: quit";
+
+const VIEWS: [View; 4] = [View::Color, View::Normals, View::Depth, View::Steps];
+
+/// The scene source: watched for changes when it is a file.
+struct Source {
+    name: String,
+    path: Option<PathBuf>,
+    modified: Option<SystemTime>,
+    checked: Instant,
+    script: SceneScript,
+}
+
+impl Source {
+    fn open(name: &str) -> Result<Source, ScriptError> {
+        let path = crate::scene::builtin_source(name).is_none().then(|| PathBuf::from(name));
+        let modified = path.as_ref().and_then(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
+        Ok(Source { name: name.to_string(), path, modified, checked: Instant::now(), script: load_script(name)? })
+    }
+    /// A new script if the file changed since the last look (checked at most every 100 ms).
+    fn poll(&mut self) -> Option<Result<(), ScriptError>> {
+        let path = self.path.as_ref()?;
+        if self.checked.elapsed() < Duration::from_millis(100) {
+            return None;
+        }
+        self.checked = Instant::now();
+        let m = std::fs::metadata(path).and_then(|m| m.modified()).ok();
+        if m == self.modified {
+            return None;
+        }
+        self.modified = m;
+        Some(load_script(&self.name).map(|s| self.script = s))
+    }
+}
+
+struct Viewer {
+    backend: Backend,
+    view: usize,
+    scale: f64,
+    overlay: bool,
+    paused: bool,
+    t: f64,
+    orbit: Orbit,
+    error: Option<String>,
+    notice: Option<String>,
+}
+
+/// Opens the window and runs until Esc, the window closing, or `frames` frames.
+pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
+    let mut source = Source::open(&cfg.scene)?;
+    let mut scene = source.script.eval(cfg.time)?;
+    let mut animated = source.script.is_animated(cfg.time);
+    let (mut ww, mut wh) = (cfg.width as usize, cfg.height as usize);
+    let opts = WindowOptions { resize: true, ..WindowOptions::default() };
+    let mut window = Window::new("octomarch", ww, wh, opts).map_err(|e| WindowError::NoDisplay(e.to_string()))?;
+    let mut v = Viewer {
+        backend: Backend::Simd,
+        view: 0,
+        scale: 1.0,
+        overlay: cfg.overlay,
+        paused: cfg.pause,
+        t: cfg.time,
+        orbit: Orbit::from_camera(&scene.camera),
+        error: None,
+        notice: None,
+    };
+    let mut simd = Prepared::<f32x8>::new(&scene);
+    let mut scalar: Option<Prepared<f32>> = None;
+    let mut frame = Frame::new(cfg.width, cfg.height);
+    let mut buffer = vec![0u32; ww * wh];
+    let mut report = WindowReport::default();
+    let (mut render_ms, mut frame_gaps) = (Vec::new(), Vec::new());
+    let (mut dirty, mut last, mut last_present) = (true, Instant::now(), None::<Instant>);
+    let mut mouse: Option<(f32, f32)> = None;
+    let mut shots = 0;
+    eprintln!("octomarch window: {} ({}), H for keys", cfg.scene, if animated { "animated" } else { "static" });
+    while window.is_open() && !window.is_key_down(Key::Escape) {
+        let now = Instant::now();
+        let dt = (now - last).as_secs_f64().min(0.25);
+        last = now;
+        dirty |= handle_keys(&mut window, &mut v, dt, &scene, &mut shots, &frame);
+        // Mouse: drag orbits, wheel zooms.
+        let pos = window.get_mouse_pos(MouseMode::Pass);
+        if window.get_mouse_down(MouseButton::Left) {
+            if let (Some((x0, y0)), Some((x1, y1))) = (mouse, pos)
+                && (x0 != x1 || y0 != y1)
+            {
+                v.orbit.drag((x1 - x0) as f64, (y1 - y0) as f64);
+                dirty = true;
+            }
+            mouse = pos;
+        } else {
+            mouse = None;
+        }
+        if let Some((_, dy)) = window.get_scroll_wheel()
+            && dy != 0.0
+        {
+            v.orbit.zoom(0.9f64.powf(dy as f64));
+            dirty = true;
+        }
+        // Live reload: a broken edit keeps the last good scene on screen.
+        let mut rebuild = false;
+        if let Some(result) = source.poll() {
+            match result.and_then(|()| source.script.eval(v.t)) {
+                Ok(s) => {
+                    scene = s;
+                    animated = source.script.is_animated(v.t);
+                    v.error = None;
+                    rebuild = true;
+                    report.reloads += 1;
+                    eprintln!("reloaded {}", cfg.scene);
+                }
+                Err(e) => {
+                    eprintln!("reload failed, keeping the last good scene: error: {e}");
+                    v.error = Some(e.to_string());
+                    report.reload_errors += 1;
+                    dirty = true;
+                }
+            }
+        }
+        if !v.paused {
+            v.t += dt;
+            if animated {
+                match source.script.eval(v.t) {
+                    Ok(s) => {
+                        scene = s;
+                        rebuild = true;
+                    }
+                    Err(e) => v.error = Some(e.to_string()),
+                }
+            }
+        }
+        if rebuild {
+            simd = Prepared::new(&scene);
+            scalar = None;
+            dirty = true;
+        }
+        let (nw, nh) = window.get_size();
+        if (nw, nh) != (ww, wh) && nw > 0 && nh > 0 {
+            (ww, wh) = (nw, nh);
+            buffer.resize(ww * wh, 0);
+            dirty = true;
+        }
+        if !(dirty || cfg.frames.is_some()) {
+            // Nothing changed: keep the window responsive and the CPU idle.
+            window.update();
+            std::thread::sleep(Duration::from_millis(15));
+            continue;
+        }
+        let (rw, rh) = (((ww as f64 * v.scale).round() as u32).max(1), ((wh as f64 * v.scale).round() as u32).max(1));
+        let ropts = RenderOptions { width: rw, height: rh, backend: v.backend, view: VIEWS[v.view] };
+        let camera = v.orbit.camera(&scene.camera);
+        let start = Instant::now();
+        match v.backend {
+            Backend::Scalar => {
+                let p = scalar.get_or_insert_with(|| Prepared::new(&scene));
+                p.scene.camera = camera;
+                p.render_into(&ropts, &mut frame);
+            }
+            Backend::Simd => {
+                simd.scene.camera = camera;
+                simd.render_into(&ropts, &mut frame);
+            }
+        }
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        frame.stats.ms = ms;
+        render_ms.push(ms);
+        upscale(&frame, &mut buffer, ww, wh);
+        let hud = hud_text(&cfg.scene, &v, &frame, last_present.map(|p| p.elapsed().as_secs_f64()));
+        if v.overlay {
+            draw_overlay(&mut buffer, ww, wh, &hud, &v);
+        }
+        window.set_title(&hud.join(" | "));
+        window
+            .update_with_buffer(&buffer, ww, wh)
+            .map_err(|e| WindowError::Io(format!("window update failed: {e}")))?;
+        if let Some(p) = last_present {
+            frame_gaps.push(p.elapsed().as_secs_f64());
+        }
+        last_present = Some(Instant::now());
+        report.frames += 1;
+        dirty = false;
+        if let Some(target) = cfg.target_fps {
+            // Hold the frame rate by rendering fewer pixels (scale is linear in each side).
+            let budget = 1000.0 / target;
+            v.scale = (v.scale * (budget / ms).sqrt().clamp(0.85, 1.08)).clamp(0.2, 1.0);
+            dirty = true;
+        }
+        if cfg.frames.is_some_and(|n| report.frames >= n) {
+            break;
+        }
+        if let Some(max) = cfg.max_fps {
+            let gap = Duration::from_secs_f64(1.0 / max);
+            let spent = start.elapsed();
+            if spent < gap {
+                std::thread::sleep(gap - spent);
+            }
+        }
+    }
+    report.ms_median = median(&mut render_ms);
+    let gap = median(&mut frame_gaps);
+    report.fps_median = if gap > 0.0 {
+        1.0 / gap
+    } else if report.ms_median > 0.0 {
+        1000.0 / report.ms_median
+    } else {
+        0.0
+    };
+    if let Some(path) = &cfg.screenshot {
+        frame.save_png(path).map_err(|e| WindowError::Io(format!("cannot write {}: {e}", path.display())))?;
+        report.screenshot = Some(path.display().to_string());
+    }
+    Ok(report)
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Keys; returns whether the picture must be redrawn.
+fn handle_keys(window: &mut Window, v: &mut Viewer, dt: f64, scene: &Scene, shots: &mut u32, frame: &Frame) -> bool {
+    let mut dirty = false;
+    for key in window.get_keys_pressed(KeyRepeat::No) {
+        dirty = true;
+        match key {
+            Key::Space => v.paused = !v.paused,
+            Key::R => v.orbit = Orbit::from_camera(&scene.camera),
+            Key::Key1 => v.backend = Backend::Scalar,
+            Key::Key2 => v.backend = Backend::Simd,
+            Key::Key3 => v.notice = Some("this build has no GPU backend".into()),
+            Key::V => v.view = (v.view + 1) % VIEWS.len(),
+            Key::LeftBracket => v.scale = (v.scale / 1.25).max(0.1),
+            Key::RightBracket => v.scale = (v.scale * 1.25).min(1.0),
+            Key::Tab => v.overlay = !v.overlay,
+            Key::H => eprintln!("{KEYS}"),
+            Key::P => {
+                *shots += 1;
+                let path = format!("octomarch-shot-{shots}.png");
+                match frame.save_png(std::path::Path::new(&path)) {
+                    Ok(()) => eprintln!("saved {path}"),
+                    Err(e) => eprintln!("error: cannot write {path}: {e}"),
+                }
+                v.notice = Some(format!("saved {path}"));
+            }
+            _ => dirty = false,
+        }
+    }
+    // Held keys move and zoom smoothly, at a speed relative to the orbit distance.
+    let held = |k: Key| if window.is_key_down(k) { 1.0 } else { 0.0 };
+    let (fwd, right, up) = (held(Key::W) - held(Key::S), held(Key::D) - held(Key::A), held(Key::E) - held(Key::Q));
+    if fwd != 0.0 || right != 0.0 || up != 0.0 {
+        v.orbit.walk(fwd * dt * 0.6, right * dt * 0.6, up * dt * 0.6);
+        dirty = true;
+    }
+    let zoom = held(Key::Minus) + held(Key::NumPadMinus) - held(Key::Equal) - held(Key::NumPadPlus);
+    if zoom != 0.0 {
+        v.orbit.zoom((1.0 + 1.5 * dt).powf(zoom));
+        dirty = true;
+    }
+    dirty
+}
+
+/// Nearest-neighbour upscale of the rendered frame into the window buffer (0RGB).
+fn upscale(frame: &Frame, buf: &mut [u32], ww: usize, wh: usize) {
+    let (fw, fh) = (frame.width as usize, frame.height as usize);
+    for y in 0..wh {
+        let sy = (y * fh / wh).min(fh - 1);
+        for x in 0..ww {
+            let sx = (x * fw / ww).min(fw - 1);
+            let o = (sy * fw + sx) * 4;
+            let c = &frame.rgba[o..o + 3];
+            buf[y * ww + x] = (c[0] as u32) << 16 | (c[1] as u32) << 8 | c[2] as u32;
+        }
+    }
+}
+
+fn hud_text(name: &str, v: &Viewer, frame: &Frame, gap: Option<f64>) -> Vec<String> {
+    let s = &frame.stats;
+    let fps = gap.map_or(1000.0 / s.ms.max(1e-3), |g| 1.0 / g.max(1e-6));
+    let mut lines = vec![
+        format!("octomarch {name}"),
+        format!("{fps:.1} fps {:.1} ms {:.1} Mrays/s", s.ms, s.rays as f64 / s.ms.max(1e-3) / 1e3),
+        format!("{:.1} steps/ray", s.steps_per_ray()),
+        format!("{} {:?} scale {:.2}", v.backend, VIEWS[v.view], v.scale),
+        format!("t={:.2}{}", v.t, if v.paused { " paused" } else { "" }),
+    ];
+    if let Some(e) = &v.error {
+        lines.push(format!("ERROR (showing last good scene): {e}"));
+    }
+    if let Some(n) = &v.notice {
+        lines.push(n.clone());
+    }
+    lines
+}
+
+fn draw_overlay(buf: &mut [u32], ww: usize, wh: usize, lines: &[String], v: &Viewer) {
+    let scale = if wh >= 600 { 2 } else { 1 };
+    let longest = lines.iter().map(|l| l.len()).max().unwrap_or(0);
+    let (w, h) = (longest * font::ADVANCE * scale + 8, lines.len() * font::LINE * scale + 8);
+    font::shade_rect(buf, ww, wh, 0, 0, w, h);
+    for (i, line) in lines.iter().enumerate() {
+        let colour = if v.error.is_some() && line.starts_with("ERROR") { 0x00ff_6060 } else { 0x00ff_ffff };
+        font::draw_text(buf, ww, wh, 4, 4 + i * font::LINE * scale, scale, line, colour);
+    }
+}

@@ -1,0 +1,172 @@
+//! The window under a real X server: a headless run's screenshot equals `render`, and live reload
+//! picks up edits but keeps the last good scene on a broken one. Needs `Xvfb` (or a `DISPLAY`);
+//! without one these tests print a notice and pass.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// An X server for the test: the ambient `DISPLAY`, or an `Xvfb` started for it.
+struct Display {
+    name: String,
+    server: Option<Child>,
+}
+
+impl Drop for Display {
+    fn drop(&mut self) {
+        if let Some(s) = &mut self.server {
+            let _ = s.kill();
+            let _ = s.wait();
+        }
+    }
+}
+
+fn display(test: &str) -> Option<Display> {
+    if let Ok(d) = std::env::var("DISPLAY")
+        && !d.is_empty()
+    {
+        return Some(Display { name: d, server: None });
+    }
+    let n = 90 + (std::process::id() % 500) + if test == "reload" { 500 } else { 0 };
+    let name = format!(":{n}");
+    let server = Command::new("Xvfb")
+        .args([name.as_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn();
+    match server {
+        Ok(child) => {
+            // Wait for the server's socket.
+            let socket = format!("/tmp/.X11-unix/X{n}");
+            let start = Instant::now();
+            while !Path::new(&socket).exists() && start.elapsed() < Duration::from_secs(10) {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            Some(Display { name, server: Some(child) })
+        }
+        Err(_) => {
+            eprintln!("NOTICE: window test '{test}' skipped: no DISPLAY and no Xvfb (apt-get install xvfb)");
+            None
+        }
+    }
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("octomarch-window-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_octomarch"))
+}
+
+#[test]
+fn headless_window_frame_equals_render() {
+    let Some(disp) = display("screenshot") else { return };
+    let d = tempdir("shot");
+    let out = bin()
+        .args([
+            "window",
+            "part4",
+            "--size",
+            "640x360",
+            "--time",
+            "1.5",
+            "--pause",
+            "--frames",
+            "10",
+            "--screenshot",
+            "s.png",
+            "--json",
+        ])
+        .env("DISPLAY", &disp.name)
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "window failed: {}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(v["frames"], 10);
+    assert!(v["fps_median"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["screenshot"], "s.png");
+    let r = bin()
+        .args(["render", "part4", "--size", "640x360", "--time", "1.5", "-o", "r.png"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(r.status.success());
+    let (a, b) = (image::open(d.join("s.png")).unwrap().to_rgba8(), image::open(d.join("r.png")).unwrap().to_rgba8());
+    assert_eq!(a.dimensions(), b.dimensions());
+    let db = common::psnr(a.as_raw(), b.as_raw());
+    assert!(db >= 40.0, "window frame vs render: PSNR {db:.1} dB");
+}
+
+#[test]
+fn window_without_display_exits_2() {
+    let out = bin().args(["window", "part1", "--frames", "1"]).env("DISPLAY", "").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("error: no display"));
+}
+
+#[test]
+fn live_reload_picks_up_edits_and_survives_broken_ones() {
+    let Some(disp) = display("reload") else { return };
+    let d = tempdir("reload");
+    let scene = d.join("live.rhai");
+    let red = "scene(sphere(1).material(unlit(vec3(1, 0, 0)))).camera(vec3(0, 0, 5), vec3(0, 0, 0), 40)";
+    let green = "scene(cube(0.8).material(unlit(vec3(0, 1, 0)))).camera(vec3(0, 0, 5), vec3(0, 0, 0), 40)";
+    std::fs::write(&scene, red).unwrap();
+    let mut child = bin()
+        .args([
+            "window",
+            "live.rhai",
+            "--size",
+            "64x48",
+            "--pause",
+            "--frames",
+            "1000",
+            "--max-fps",
+            "100",
+            "--screenshot",
+            "last.png",
+            "--json",
+        ])
+        .env("DISPLAY", &disp.name)
+        .current_dir(&d)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
+    let mut wait_for = |what: &str| {
+        for line in lines.by_ref() {
+            let line = line.unwrap();
+            if line.contains(what) {
+                return line;
+            }
+        }
+        panic!("window ended before printing {what:?}");
+    };
+    wait_for("octomarch window");
+    // Modification times can be coarse: make sure each edit lands in a later tick.
+    std::thread::sleep(Duration::from_millis(1100));
+    std::fs::write(&scene, green).unwrap();
+    wait_for("reloaded");
+    std::thread::sleep(Duration::from_millis(1100));
+    std::fs::write(&scene, "scene(sphere(1.0) |").unwrap();
+    let failed = wait_for("reload failed");
+    assert!(failed.contains("live.rhai:"), "the error names the file and line: {failed}");
+    // The window runs on (1000 frames at most 100 per second) and then writes its last frame.
+    let rest: Vec<String> = lines.map_while(Result::ok).collect();
+    let out = child.wait_with_output().unwrap();
+    assert!(!rest.iter().any(|l| l.contains("reloaded")), "no reload after the broken edit: {rest:?}");
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!((v["reloads"].as_u64(), v["reload_errors"].as_u64()), (Some(1), Some(1)), "{v}");
+    let img = image::open(d.join("last.png")).unwrap().to_rgba8();
+    let centre = img.get_pixel(32, 24);
+    assert_eq!(&centre.0[..3], &[0, 255, 0], "after the broken edit the last good (green) scene is still shown");
+}
