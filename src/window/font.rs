@@ -104,45 +104,45 @@ pub const ADVANCE: usize = 6;
 /// Line height in font pixels.
 pub const LINE: usize = 9;
 
-/// Draws `text` into a 0RGB buffer at (x, y), each font pixel `scale`² screen pixels.
-pub fn draw_text(
-    buf: &mut [u32],
-    width: usize,
-    height: usize,
-    x: usize,
-    y: usize,
-    scale: usize,
-    text: &str,
-    colour: u32,
-) {
-    for (i, ch) in text.chars().enumerate() {
-        let code = ch as usize;
-        let glyph = if (32..127).contains(&code) { &GLYPHS[code - 32] } else { &GLYPHS['?' as usize - 32] };
-        let gx = x + i * ADVANCE * scale;
-        for (row, bits) in glyph.iter().enumerate() {
-            for col in 0..5 {
-                if bits & (0x10 >> col) == 0 {
-                    continue;
-                }
-                for dy in 0..scale {
-                    for dx in 0..scale {
-                        let (px, py) = (gx + col * scale + dx, y + row * scale + dy);
-                        if px < width && py < height {
-                            buf[py * width + px] = colour;
+/// A 0RGB pixel buffer to draw on.
+pub struct Canvas<'a> {
+    /// Pixels, row-major.
+    pub buf: &'a mut [u32],
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+}
+
+impl Canvas<'_> {
+    /// Draws `text` at (x, y), each font pixel `scale`² screen pixels.
+    pub fn text(&mut self, x: usize, y: usize, scale: usize, text: &str, colour: u32) {
+        for (i, ch) in text.chars().enumerate() {
+            let code = ch as usize;
+            let glyph = if (32..127).contains(&code) { &GLYPHS[code - 32] } else { &GLYPHS['?' as usize - 32] };
+            let gx = x + i * ADVANCE * scale;
+            for (row, bits) in glyph.iter().enumerate() {
+                for col in (0..5).filter(|c| bits & (0x10 >> c) != 0) {
+                    for dy in 0..scale {
+                        for dx in 0..scale {
+                            let (px, py) = (gx + col * scale + dx, y + row * scale + dy);
+                            if px < self.width && py < self.height {
+                                self.buf[py * self.width + px] = colour;
+                            }
                         }
                     }
                 }
             }
         }
     }
-}
 
-/// Darkens a rectangle (the overlay's backdrop) so text stays readable on any scene.
-pub fn shade_rect(buf: &mut [u32], width: usize, height: usize, x: usize, y: usize, w: usize, h: usize) {
-    for py in y..(y + h).min(height) {
-        for px in x..(x + w).min(width) {
-            let c = &mut buf[py * width + px];
-            *c = (*c >> 2) & 0x003f_3f3f;
+    /// Darkens a rectangle (the overlay's backdrop) so text stays readable on any scene.
+    pub fn shade(&mut self, x: usize, y: usize, w: usize, h: usize) {
+        for py in y..(y + h).min(self.height) {
+            for px in x..(x + w).min(self.width) {
+                let c = &mut self.buf[py * self.width + px];
+                *c = (*c >> 2) & 0x003f_3f3f;
+            }
         }
     }
 }

@@ -394,9 +394,10 @@ fn draw_overlay(buf: &mut [u32], ww: usize, wh: usize, lines: &[String], v: &Vie
     let scale = if wh >= 600 { 2 } else { 1 };
     let longest = lines.iter().map(|l| l.len()).max().unwrap_or(0);
     let (w, h) = (longest * font::ADVANCE * scale + 8, lines.len() * font::LINE * scale + 8);
-    font::shade_rect(buf, ww, wh, 0, 0, w, h);
+    let mut canvas = font::Canvas { buf, width: ww, height: wh };
+    canvas.shade(0, 0, w, h);
     for (i, line) in lines.iter().enumerate() {
         let colour = if v.error.is_some() && line.starts_with("ERROR") { 0x00ff_6060 } else { 0x00ff_ffff };
-        font::draw_text(buf, ww, wh, 4, 4 + i * font::LINE * scale, scale, line, colour);
+        canvas.text(4, 4 + i * font::LINE * scale, scale, line, colour);
     }
 }
