@@ -14,8 +14,8 @@ pub type Eval<T> = Box<dyn Fn(&V3<T>) -> T + Send + Sync>;
 pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
     match s.node() {
         Node::Primitive(p) => primitive(p),
-        Node::Union(c) => nary(c, T::min),
-        Node::Intersect(c) => nary(c, T::max),
+        Node::Union(c) => nary::<T, true>(c),
+        Node::Intersect(c) => nary::<T, false>(c),
         Node::Difference(a, b) => {
             let (a, b) = (compile::<T>(a), compile::<T>(b));
             Box::new(move |p| a(p).max(-b(p)))
@@ -103,7 +103,10 @@ fn primitive<T: Real>(p: &Primitive) -> Eval<T> {
     }
 }
 
-fn nary<T: Real>(children: &[Sdf], op: fn(T, T) -> T) -> Eval<T> {
+/// `min` (union) or `max` (intersection) over the children; a const parameter rather than a
+/// function pointer, so the operation inlines.
+fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
+    let op = |a: T, b: T| if UNION { a.min(b) } else { a.max(b) };
     let mut fs: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();
     if fs.len() == 2 {
         let (b, a) = (fs.pop().expect("two children"), fs.pop().expect("two children"));

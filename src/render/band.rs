@@ -41,24 +41,14 @@ pub(crate) fn render_band<T: Real>(
             let inside = |i: usize| px + i % pw < width && py + i / pw < rows && y0 + py + i / pw < height;
             let dir = rays.dirs::<T>(pixel);
             // Clip each lane's ray to the scene bounds; lanes that miss the box never march.
-            let mut t0 = [0f64; 8];
-            let mut t1 = [0f64; 8];
-            let mut any_lane = false;
-            for i in 0..T::LANES {
-                let (a, b) = match (inside(i), p.bounds.ray_interval(rays.eye, dir.lane(i))) {
-                    (true, Some((a, b))) => (a.max(march_s.min_dist), b.min(march_s.max_dist)),
-                    _ => (1.0, 0.0),
-                };
-                any_lane |= a < b;
-                t0[i] = a;
-                t1[i] = b;
-            }
-            let (lt0, lt1) = (T::from_lanes(|i| t0[i]), T::from_lanes(|i| t1[i]));
-            let active = lt0.lt(lt1);
+            let valid = T::from_lanes(|i| if inside(i) { 1.0 } else { 0.0 }).gt(T::splat(0.5));
+            let (b0, b1) = p.bounds.ray_interval_lanes(rays.eye, &dir);
+            let lt0 = b0.max(T::splat(march_s.min_dist));
+            let lt1 = b1.min(T::splat(march_s.max_dist));
+            let active = valid & lt0.lt(lt1);
             let res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
             stats.sdf_evals += res.evals as u64 * T::LANES as u64;
             stats.lane_slots += res.evals as u64 * T::LANES as u64;
-            let _ = any_lane;
             let hit = res.hit;
             let mut colour = V3::<T>::splat(scene.background);
             let mut nrm = V3::<T>::splat(DVec3::ZERO);

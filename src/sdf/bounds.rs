@@ -2,6 +2,7 @@
 //! level. Level 0 is the shape's interior; smooth blends ask their children for a level above 0.
 
 use super::{Blend, Node, Primitive, Sdf};
+use crate::lanes::{Real, V3};
 use glam::{DMat3, DVec3};
 
 /// An axis-aligned box; components may be infinite (an unbounded shape), `min > max` means empty.
@@ -65,6 +66,26 @@ impl Aabb {
         let e = abs * h;
         Aabb { min: c - e, max: c + e }
     }
+    /// Entry and exit distances of rays `o + t·d` lane by lane (slab test in the lane type); a lane
+    /// misses where entry ≥ exit. Tiny direction components are nudged so no 0·∞ appears.
+    #[inline]
+    pub fn ray_interval_lanes<T: Real>(&self, o: DVec3, d: &V3<T>) -> (T, T) {
+        let (mut t0, mut t1) = (T::zero(), T::splat(f64::INFINITY));
+        let tiny = T::splat(1e-20);
+        for a in 0..3 {
+            let (lo, hi) = (self.min[a], self.max[a]);
+            if lo == f64::NEG_INFINITY && hi == f64::INFINITY {
+                continue;
+            }
+            let da = d.get(a);
+            let inv = T::one() / T::select(da.abs().lt(tiny), tiny, da);
+            let (ta, tb) = (T::splat(lo - o[a]) * inv, T::splat(hi - o[a]) * inv);
+            t0 = t0.max(ta.min(tb));
+            t1 = t1.min(ta.max(tb));
+        }
+        (t0, t1)
+    }
+
     /// Entry and exit distances of the ray `o + t·d` (t ≥ 0), or `None` if it misses.
     pub fn ray_interval(&self, o: DVec3, d: DVec3) -> Option<(f64, f64)> {
         let mut t0: f64 = 0.0;

@@ -29,22 +29,50 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     let mut frame = Frame::new(w, h);
     let names = [("scalar", 1), ("simd", 1), ("simd", all.current_num_threads())];
     let mut times: [Vec<f64>; 3] = Default::default();
-    // One untimed warm-up frame each, then alternate.
-    for round in 0..=a.frames {
-        for (k, _) in names.iter().enumerate() {
-            let start = Instant::now();
-            match k {
-                0 => one.install(|| scalar.render_into(&opts, &mut frame)),
-                1 => one.install(|| simd.render_into(&opts, &mut frame)),
-                _ => all.install(|| simd.render_into(&opts, &mut frame)),
-            }
-            let ms = start.elapsed().as_secs_f64() * 1e3;
-            if round > 0 {
-                times[k].push(ms);
-            }
+    // On a VM a vCPU left idle comes back slowly: a multi-threaded frame right after a single-
+    // threaded one measured 8–22 ms against 7 ms back to back. A spinning thread keeps the other
+    // cores busy while single-threaded frames run (it shares no execution units with them: one
+    // thread per core here), so every backend is timed on equally awake cores.
+    let keep_awake = std::sync::atomic::AtomicBool::new(false);
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let spare = all.current_num_threads().saturating_sub(1);
+    std::thread::scope(|scope| -> Result<(), Failure> {
+        for _ in 0..spare {
+            scope.spawn(|| {
+                while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    if !keep_awake.load(std::sync::atomic::Ordering::Relaxed) {
+                        std::thread::sleep(std::time::Duration::from_micros(200));
+                    }
+                    // Yield rather than spin: should the scheduler put this thread beside a worker,
+                    // the worker keeps the core.
+                    std::thread::yield_now();
+                }
+            });
         }
-        eprint!("\rbench {}: frame {round}/{}", a.scene.scene, a.frames);
-    }
+        // Round 0 warms up; then the backends alternate, round by round.
+        for round in 0..=a.frames {
+            for (k, _) in names.iter().enumerate() {
+                let mut go = || match k {
+                    0 => one.install(|| scalar.render_into(&opts, &mut frame)),
+                    1 => one.install(|| simd.render_into(&opts, &mut frame)),
+                    _ => all.install(|| simd.render_into(&opts, &mut frame)),
+                };
+                // Each timed frame follows an untimed one of the same backend (warm caches, and the
+                // pool's workers awake).
+                keep_awake.store(k < 2, std::sync::atomic::Ordering::Relaxed);
+                go();
+                let start = Instant::now();
+                go();
+                let ms = start.elapsed().as_secs_f64() * 1e3;
+                if round > 0 {
+                    times[k].push(ms);
+                }
+            }
+            eprint!("\rbench {}: frame {round}/{}", a.scene.scene, a.frames);
+        }
+        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        Ok(())
+    })?;
     eprintln!();
     let mut results = Vec::new();
     let mut medians = [0.0; 3];
