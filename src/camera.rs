@@ -83,12 +83,14 @@ impl RayGen {
         (self.s * vx + self.u * vy + self.f * self.z).normalize()
     }
 
-    /// Directions of a packet of lanes, lane `i` at pixel `pixel(i)`; computed in the lane type.
+    /// Directions of a packet whose first lane is pixel `corner`, lane `i` offset by
+    /// (`lane_dx[i]`, `lane_dy[i]`) pixels; computed in the lane type.
     #[inline]
-    pub fn dirs<T: Real>(&self, pixel: impl Fn(usize) -> (f64, f64)) -> V3<T> {
-        let vx = T::from_lanes(|i| pixel(i).0 + 0.5 - self.cx);
-        let vy = T::from_lanes(|i| self.cy - (pixel(i).1 + 0.5));
+    pub fn packet_dirs<T: Real>(&self, corner: (f64, f64), lane_dx: T, lane_dy: T) -> V3<T> {
+        let vx = T::splat(corner.0 + 0.5 - self.cx) + lane_dx;
+        let vy = T::splat(self.cy - (corner.1 + 0.5)) - lane_dy;
         let (s, u, f) = (V3::<T>::splat(self.s), V3::<T>::splat(self.u), V3::<T>::splat(self.f * self.z));
         (s * vx + u * vy + f).normalize_or_zero()
     }
+}
 }

@@ -35,17 +35,35 @@ pub(crate) fn render_band<T: Real>(
     let scene = &p.scene;
     let march_s = &scene.march;
     let origin = V3::<T>::splat(rays.eye);
+    // Pixel offsets of the lanes within a packet, and the constants of the clip, made once.
+    let (lane_dx, lane_dy) = (T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64));
+    let (min_dist, max_dist) = (T::splat(march_s.min_dist), T::splat(march_s.max_dist));
+    let bg = scene.background.to_array().map(to_byte);
     for py in (0..rows).step_by(ph) {
         for px in (0..width).step_by(pw) {
-            let pixel = |i: usize| ((px + i % pw) as f64, (y0 + py + i / pw) as f64);
             let inside = |i: usize| px + i % pw < width && py + i / pw < rows && y0 + py + i / pw < height;
-            let dir = rays.dirs::<T>(pixel);
+            let full = px + pw <= width && py + ph <= rows && y0 + py + ph <= height;
+            let dir = rays.packet_dirs::<T>((px as f64, (y0 + py) as f64), lane_dx, lane_dy);
             // Clip each lane's ray to the scene bounds; lanes that miss the box never march.
-            let valid = T::from_lanes(|i| if inside(i) { 1.0 } else { 0.0 }).gt(T::splat(0.5));
+            let valid = if full {
+                T::mask_splat(true)
+            } else {
+                T::from_lanes(|i| if inside(i) { 1.0 } else { 0.0 }).gt(T::splat(0.5))
+            };
             let (b0, b1) = p.bounds.ray_interval_lanes(rays.eye, &dir);
-            let lt0 = b0.max(T::splat(march_s.min_dist));
-            let lt1 = b1.min(T::splat(march_s.max_dist));
+            let (lt0, lt1) = (b0.max(min_dist), b1.min(max_dist));
             let active = valid & lt0.lt(lt1);
+            if !T::any(active) && view != View::Steps {
+                // The whole packet misses the scene's bounds: background, nothing else to do.
+                for i in (0..T::LANES).filter(|&i| inside(i)) {
+                    let idx = (py + i / pw) * width + px + i % pw;
+                    stats.rays += 1;
+                    depth[idx] = f32::INFINITY;
+                    steps_out[idx] = 0;
+                    rgba[idx * 4..idx * 4 + 4].copy_from_slice(&[bg[0], bg[1], bg[2], 255]);
+                }
+                continue;
+            }
             let res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
             stats.sdf_evals += res.evals as u64 * T::LANES as u64;
             stats.lane_slots += res.evals as u64 * T::LANES as u64;
