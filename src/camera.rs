@@ -93,4 +93,3 @@ impl RayGen {
         (s * vx + u * vy + f).normalize_or_zero()
     }
 }
-}
