@@ -29,6 +29,8 @@ pub trait Real:
     type Mask: Copy + Debug + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask> + Not<Output = Self::Mask>;
     /// Number of lanes.
     const LANES: usize;
+    /// Machine epsilon of one lane (the spacing of numbers near 1).
+    const EPSILON: f64;
 
     /// Every lane set to `v` (constants are stored as f64 and rounded once, here).
     fn splat(v: f64) -> Self;
@@ -119,6 +121,7 @@ macro_rules! scalar_real {
         impl Real for $t {
             type Mask = bool;
             const LANES: usize = 1;
+            const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline]
             fn splat(v: f64) -> Self {
                 v as $t
@@ -209,6 +212,7 @@ scalar_real!(f64);
 impl Real for f32x8 {
     type Mask = f32x8;
     const LANES: usize = 8;
+    const EPSILON: f64 = f32::EPSILON as f64;
     #[inline]
     fn splat(v: f64) -> Self {
         f32x8::splat(v as f32)

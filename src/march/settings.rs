@@ -20,6 +20,15 @@ pub enum NormalMode {
     Tetra,
 }
 
+/// What a ray still marching at the step cap becomes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepCap {
+    /// A miss (the article's).
+    Miss,
+    /// A hit at the best point seen (smallest d/t), if within a pixel footprint of the surface.
+    Best,
+}
+
 /// Settings of the sphere tracer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MarchSettings {
@@ -39,6 +48,10 @@ pub struct MarchSettings {
     pub normals: NormalMode,
     /// Finite-difference step for normals.
     pub normal_epsilon: f64,
+    /// What a ray still marching at the step cap becomes.
+    pub step_cap: StepCap,
+    /// One more sphere-tracing step after each hit (moves hits onto the surface).
+    pub refine: bool,
 }
 
 impl MarchSettings {
@@ -52,6 +65,8 @@ impl MarchSettings {
         omega: 1.0,
         normals: NormalMode::Central,
         normal_epsilon: 1e-4,
+        step_cap: StepCap::Miss,
+        refine: false,
     };
 
     /// The two terms of ε(t) = abs + rel·t for a pixel of the given angular size.

@@ -34,7 +34,9 @@ pub(crate) fn render_band<T: Real>(
     let mut stats = Stats::default();
     let scene = &p.scene;
     let march_s = &scene.march;
-    let origin = V3::<T>::splat(rays.eye);
+    // Camera-relative: positions are offsets from the point the tree was compiled around.
+    let origin_f64 = rays.eye - p.origin;
+    let origin = V3::<T>::splat(origin_f64);
     // Pixel offsets of the lanes within a packet, and the constants of the clip, made once.
     let (lane_dx, lane_dy) = (T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64));
     let (min_dist, max_dist) = (T::splat(march_s.min_dist), T::splat(march_s.max_dist));
@@ -50,7 +52,7 @@ pub(crate) fn render_band<T: Real>(
             } else {
                 T::from_lanes(|i| if inside(i) { 1.0 } else { 0.0 }).gt(T::splat(0.5))
             };
-            let (b0, b1) = p.bounds.ray_interval_lanes(rays.eye, &dir);
+            let (b0, b1) = p.bounds.ray_interval_lanes(origin_f64, &dir);
             let (lt0, lt1) = (b0.max(min_dist), b1.min(max_dist));
             let active = valid & lt0.lt(lt1);
             if !T::any(active) && view != View::Steps {
@@ -122,7 +124,7 @@ pub(crate) fn render_band<T: Real>(
 
 /// Shades the hit lanes of a packet: material lookup, then each material present in the packet.
 fn shade<T: Real>(p: &Prepared<T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
-    let lighting = &p.scene.lighting;
+    let lighting = &p.lighting;
     let lanes = T::LANES as u64;
     let ids = p.materials.as_ref().map(|m| {
         stats.sdf_evals += lanes;

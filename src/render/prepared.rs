@@ -6,7 +6,9 @@ use crate::compile::{Eval, MaterialEval, MaterialTable, compile, compile_materia
 use crate::lanes::Real;
 use crate::march::MarchParams;
 use crate::scene::Scene;
-use crate::sdf::{Aabb, simplify};
+use crate::sdf::{Aabb, relocate, simplify};
+use crate::shade::Lighting;
+use glam::DVec3;
 use rayon::prelude::*;
 
 /// Rows per band: the unit of work rayon distributes (a multiple of the packet height).
@@ -26,12 +28,22 @@ pub struct Prepared<T: Real> {
     pub bounds: Aabb,
     /// Whether any material or view needs normals.
     pub needs_normals: bool,
+    /// World point the tree was compiled around (the camera's eye at compile time): every
+    /// position below — rays, hits, lights, bounds — is relative to it.
+    pub origin: DVec3,
+    /// The scene's lighting with light positions relative to `origin`.
+    pub lighting: Lighting,
 }
 
 impl<T: Real> Prepared<T> {
     /// Simplifies and compiles `scene`'s tree for `T`.
     pub fn new(scene: &Scene) -> Self {
-        let tree = simplify(&scene.sdf);
+        let origin = scene.camera.eye;
+        let tree = relocate(&simplify(&scene.sdf), -origin);
+        let mut lighting = scene.lighting.clone();
+        for l in &mut lighting.lights {
+            l.pos -= origin;
+        }
         let mut table = MaterialTable::default();
         let materials = compile_materials::<T>(&tree, &scene.default_material, &mut table);
         let needs_normals = table.materials.iter().any(|m| m.needs_normal());
@@ -45,6 +57,8 @@ impl<T: Real> Prepared<T> {
             table,
             bounds: tree.bounds().expand(slack),
             needs_normals,
+            origin,
+            lighting,
         }
     }
 

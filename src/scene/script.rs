@@ -3,7 +3,7 @@
 
 use super::Scene;
 use crate::camera::Camera;
-use crate::march::{EpsilonMode, NormalMode};
+use crate::march::{EpsilonMode, NormalMode, StepCap};
 use crate::sdf::{self, Material, Sdf, SdfError};
 use crate::shade::Light;
 use glam::DVec3;
@@ -394,9 +394,19 @@ fn apply_march(s: &mut Scene, m: &Map) -> Rr<()> {
                 }
             }
             "normal_epsilon" => ms.normal_epsilon = num(v, "march: normal_epsilon")?,
+            "step_cap" => {
+                ms.step_cap = match text()?.as_str() {
+                    "miss" => StepCap::Miss,
+                    "best" => StepCap::Best,
+                    o => return fail(format!("march: step_cap must be \"miss\" or \"best\", got \"{o}\"")),
+                }
+            }
+            "refine" => {
+                ms.refine = v.as_bool().or_else(|_| fail(format!("march: refine must be true or false, got {}", v.type_name())))?
+            }
             other => {
                 return fail(format!(
-                    "march: unknown setting '{other}' (known: max_steps, epsilon, epsilon_mode, min_dist, max_dist, omega, normals, normal_epsilon)"
+                    "march: unknown setting '{other}' (known: max_steps, epsilon, epsilon_mode, min_dist, max_dist, omega, normals, normal_epsilon, step_cap, refine)"
                 ));
             }
         }

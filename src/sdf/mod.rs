@@ -10,6 +10,7 @@ mod domain;
 mod error;
 mod material;
 mod primitives;
+mod relocate;
 mod simplify;
 mod transform;
 
@@ -18,6 +19,7 @@ pub use csg::Blend;
 pub use error::{MAX_PARAM, SdfError};
 pub use material::{Material, Rgb};
 pub use primitives::{box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere, torus};
+pub use relocate::relocate;
 pub use simplify::simplify;
 
 pub(crate) use csg::{smooth_max, smooth_min};
