@@ -7,4 +7,6 @@ scene(cube(1.0).material(material))
   .light(vec3(4.0 * sin(t), 2.0, 4.0 * cos(t)), 0.4)
   .light(vec3(2.0 * sin(0.37 * t), 2.0 * cos(0.37 * t), 2.0), 0.4)
   .march(#{ max_steps: 255, epsilon: 1e-4, epsilon_mode: "absolute", min_dist: 0.0, max_dist: 100.0,
-          omega: 1.0, normals: "central", normal_epsilon: 1e-4 })
+          omega: 1.0, normals: "central", normal_epsilon: 1e-4, step_cap: "miss", refine: false })
+  // The article's settings. Bounds clipping and the cone pre-pass stay on (octomarch's defaults):
+  // they skip empty space without changing the picture.

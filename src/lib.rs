@@ -23,8 +23,10 @@
 
 mod camera;
 pub mod compile;
+mod font;
 mod lanes;
 pub mod march;
+pub mod quality;
 pub mod render;
 pub mod scene;
 pub mod sdf;

@@ -2,8 +2,10 @@
 //! settings it is the article's loop exactly (one ray); with `f32x8` it marches a 4×2 packet and
 //! retires lanes by mask; with `f64` and tight settings it is the reference.
 
+mod cone;
 mod settings;
 
+pub use cone::{CONE_TILE, CONES, cone_starts};
 pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingsError, StepCap};
 
 use crate::compile::Eval;

@@ -52,6 +52,11 @@ pub struct MarchSettings {
     pub step_cap: StepCap,
     /// One more sphere-tracing step after each hit (moves hits onto the surface).
     pub refine: bool,
+    /// Start every ray where the cone of its 8×8-pixel sub-tile stopped (not in the article).
+    pub cone: bool,
+    /// Clip rays to the scene's bounding box: rays that miss it cost nothing (not in the article,
+    /// which marches every pixel from `min_dist`).
+    pub bounds: bool,
 }
 
 impl MarchSettings {
@@ -67,6 +72,8 @@ impl MarchSettings {
         normal_epsilon: 1e-4,
         step_cap: StepCap::Miss,
         refine: false,
+        cone: false,
+        bounds: false,
     };
 
     /// The two terms of ε(t) = abs + rel·t for a pixel of the given angular size.
@@ -104,9 +111,24 @@ impl MarchSettings {
 }
 
 impl Default for MarchSettings {
-    /// octomarch's defaults: the article's settings until the accuracy sweep picks better ones.
+    /// octomarch's defaults, picked on the front that `octomarch pareto part6` measured (README):
+    /// ε = 0.003 of the pixel footprint, ω = 1.2 with the fallback, 512 steps keeping the best
+    /// candidate, one refinement step, tetrahedral normals, bounds clipping and the cone pre-pass.
     fn default() -> Self {
-        MarchSettings::ARTICLE
+        MarchSettings {
+            max_steps: 512,
+            epsilon: 0.003,
+            epsilon_mode: EpsilonMode::Pixel,
+            min_dist: 0.0,
+            max_dist: 100.0,
+            omega: 1.2,
+            normals: NormalMode::Tetra,
+            normal_epsilon: 1e-4,
+            step_cap: StepCap::Best,
+            refine: true,
+            cone: true,
+            bounds: true,
+        }
     }
 }
 

@@ -4,7 +4,7 @@ use super::frame::{heat, to_byte};
 use super::{Prepared, Stats, View};
 use crate::camera::RayGen;
 use crate::lanes::{Real, V3};
-use crate::march::{MarchParams, march};
+use crate::march::{CONE_TILE, CONES, MarchParams, cone_starts, march};
 use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
 use glam::DVec3;
 
@@ -41,81 +41,97 @@ pub(crate) fn render_band<T: Real>(
     let (lane_dx, lane_dy) = (T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64));
     let (min_dist, max_dist) = (T::splat(march_s.min_dist), T::splat(march_s.max_dist));
     let bg = scene.background.to_array().map(to_byte);
-    for py in (0..rows).step_by(ph) {
-        for px in (0..width).step_by(pw) {
-            let inside = |i: usize| px + i % pw < width && py + i / pw < rows && y0 + py + i / pw < height;
-            let full = px + pw <= width && py + ph <= rows && y0 + py + ph <= height;
-            let dir = rays.packet_dirs::<T>((px as f64, (y0 + py) as f64), lane_dx, lane_dy);
-            // Clip each lane's ray to the scene bounds; lanes that miss the box never march.
-            let valid = if full {
-                T::mask_splat(true)
-            } else {
-                T::from_lanes(|i| if inside(i) { 1.0 } else { 0.0 }).gt(T::splat(0.5))
-            };
-            let (b0, b1) = p.bounds.ray_interval_lanes(origin_f64, &dir);
-            let (lt0, lt1) = (b0.max(min_dist), b1.min(max_dist));
-            let active = valid & lt0.lt(lt1);
-            if !T::any(active) && view != View::Steps {
-                // The whole packet misses the scene's bounds: background, nothing else to do.
-                for i in (0..T::LANES).filter(|&i| inside(i)) {
-                    let idx = (py + i / pw) * width + px + i % pw;
-                    stats.rays += 1;
-                    depth[idx] = f32::INFINITY;
-                    steps_out[idx] = 0;
-                    rgba[idx * 4..idx * 4 + 4].copy_from_slice(&[bg[0], bg[1], bg[2], 255]);
-                }
-                continue;
-            }
-            let res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
-            stats.sdf_evals += res.evals as u64 * T::LANES as u64;
-            stats.lane_slots += res.evals as u64 * T::LANES as u64;
-            let hit = res.hit;
-            let mut colour = V3::<T>::splat(scene.background);
-            let mut nrm = V3::<T>::splat(DVec3::ZERO);
-            if T::any(hit) {
-                let pos = origin + dir * res.t;
-                if p.needs_normals || view == View::Normals {
-                    let (n, e) = normal(&p.dist, pos, march_s.normal_epsilon, march_s.normals);
-                    nrm = n;
-                    stats.sdf_evals += e as u64 * T::LANES as u64;
-                }
-                if view == View::Color {
-                    let shaded = shade(p, pos, nrm, origin, hit, &mut stats);
-                    colour = V3::select(hit, shaded, colour);
-                }
-            }
-            for i in 0..T::LANES {
-                if !inside(i) {
+    let tile_w = CONES / 2 * CONE_TILE;
+    for tx in (0..width).step_by(tile_w) {
+        let cones = if march_s.cone {
+            let (starts, evals) =
+                cone_starts(&p.dist, rays, origin_f64, (tx, y0), (march_s.min_dist, march_s.max_dist));
+            stats.sdf_evals += evals as u64 * T::LANES as u64;
+            starts
+        } else {
+            [march_s.min_dist; CONES]
+        };
+        for py in (0..rows).step_by(ph) {
+            for px in (tx..(tx + tile_w).min(width)).step_by(pw) {
+                let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tx) / CONE_TILE]);
+                let inside = |i: usize| px + i % pw < width && py + i / pw < rows && y0 + py + i / pw < height;
+                let full = px + pw <= width && py + ph <= rows && y0 + py + ph <= height;
+                let dir = rays.packet_dirs::<T>((px as f64, (y0 + py) as f64), lane_dx, lane_dy);
+                // Clip each lane's ray to the scene bounds; lanes that miss the box never march.
+                let valid = if full {
+                    T::mask_splat(true)
+                } else {
+                    T::from_lanes(|i| if inside(i) { 1.0 } else { 0.0 }).gt(T::splat(0.5))
+                };
+                let (b0, b1) = if march_s.bounds {
+                    p.bounds.ray_interval_lanes(origin_f64, &dir)
+                } else {
+                    (T::zero(), T::splat(f64::INFINITY))
+                };
+                let (lt0, lt1) = (b0.max(min_dist).max(cone_start), b1.min(max_dist));
+                let active = valid & lt0.lt(lt1);
+                if !T::any(active) && view != View::Steps {
+                    // The whole packet misses the scene's bounds: background, nothing else to do.
+                    for i in (0..T::LANES).filter(|&i| inside(i)) {
+                        let idx = (py + i / pw) * width + px + i % pw;
+                        stats.rays += 1;
+                        depth[idx] = f32::INFINITY;
+                        steps_out[idx] = 0;
+                        rgba[idx * 4..idx * 4 + 4].copy_from_slice(&[bg[0], bg[1], bg[2], 255]);
+                    }
                     continue;
                 }
-                let (x, y) = (px + i % pw, py + i / pw);
-                let idx = y * width + x;
-                let is_hit = T::mask_lane(hit, i);
-                let s = res.steps.lane(i);
-                stats.rays += 1;
-                stats.steps += s as u64;
-                stats.hits += is_hit as u64;
-                stats.exhausted += T::mask_lane(res.exhausted, i) as u64;
-                depth[idx] = if is_hit { res.t.lane(i) as f32 } else { f32::INFINITY };
-                steps_out[idx] = s.min(u16::MAX as f64) as u16;
-                let rgb = match view {
-                    View::Color => colour.lane(i).to_array(),
-                    View::Normals if is_hit => ((nrm.lane(i) + DVec3::ONE) * 0.5).to_array(),
-                    View::Depth if is_hit => [1.0 - res.t.lane(i) / march_s.max_dist; 3],
-                    View::Steps => heat(s / march_s.max_steps as f64),
-                    _ => scene.background.to_array(),
-                };
-                let rgb = if rgb.iter().any(|v| v.is_nan()) {
-                    stats.nan_pixels += 1;
-                    scene.background.to_array()
-                } else {
-                    rgb
-                };
-                let o = idx * 4;
-                rgba[o] = to_byte(rgb[0]);
-                rgba[o + 1] = to_byte(rgb[1]);
-                rgba[o + 2] = to_byte(rgb[2]);
-                rgba[o + 3] = 255;
+                let res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
+                stats.sdf_evals += res.evals as u64 * T::LANES as u64;
+                stats.lane_slots += res.evals as u64 * T::LANES as u64;
+                let hit = res.hit;
+                let mut colour = V3::<T>::splat(scene.background);
+                let mut nrm = V3::<T>::splat(DVec3::ZERO);
+                if T::any(hit) {
+                    let pos = origin + dir * res.t;
+                    if p.needs_normals || view == View::Normals {
+                        let (n, e) = normal(&p.dist, pos, march_s.normal_epsilon, march_s.normals);
+                        nrm = n;
+                        stats.sdf_evals += e as u64 * T::LANES as u64;
+                    }
+                    if view == View::Color {
+                        let shaded = shade(p, pos, nrm, origin, hit, &mut stats);
+                        colour = V3::select(hit, shaded, colour);
+                    }
+                }
+                for i in 0..T::LANES {
+                    if !inside(i) {
+                        continue;
+                    }
+                    let (x, y) = (px + i % pw, py + i / pw);
+                    let idx = y * width + x;
+                    let is_hit = T::mask_lane(hit, i);
+                    let s = res.steps.lane(i);
+                    stats.rays += 1;
+                    stats.steps += s as u64;
+                    stats.hits += is_hit as u64;
+                    stats.exhausted += T::mask_lane(res.exhausted, i) as u64;
+                    depth[idx] = if is_hit { res.t.lane(i) as f32 } else { f32::INFINITY };
+                    steps_out[idx] = s.min(u16::MAX as f64) as u16;
+                    let rgb = match view {
+                        View::Color => colour.lane(i).to_array(),
+                        View::Normals if is_hit => ((nrm.lane(i) + DVec3::ONE) * 0.5).to_array(),
+                        View::Depth if is_hit => [1.0 - res.t.lane(i) / march_s.max_dist; 3],
+                        View::Steps => heat(s / march_s.max_steps as f64),
+                        _ => scene.background.to_array(),
+                    };
+                    let rgb = if rgb.iter().any(|v| v.is_nan()) {
+                        stats.nan_pixels += 1;
+                        scene.background.to_array()
+                    } else {
+                        rgb
+                    };
+                    let o = idx * 4;
+                    rgba[o] = to_byte(rgb[0]);
+                    rgba[o + 1] = to_byte(rgb[1]);
+                    rgba[o + 2] = to_byte(rgb[2]);
+                    rgba[o + 3] = 255;
+                }
             }
         }
     }

@@ -12,7 +12,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 /// Rows per band: the unit of work rayon distributes (a multiple of the packet height).
-pub(crate) const BAND_ROWS: usize = 8;
+pub(crate) const BAND_ROWS: usize = 16;
 
 /// A scene compiled for lane type `T` (`f32`: scalar, `f32x8`: SIMD, `f64`: reference).
 pub struct Prepared<T: Real> {
@@ -33,6 +33,8 @@ pub struct Prepared<T: Real> {
     pub origin: DVec3,
     /// The scene's lighting with light positions relative to `origin`.
     pub lighting: Lighting,
+    /// Bisection iterations on each hit (the reference renderer's; 0 otherwise).
+    pub bisect: u32,
 }
 
 impl<T: Real> Prepared<T> {
@@ -59,6 +61,7 @@ impl<T: Real> Prepared<T> {
             needs_normals,
             origin,
             lighting,
+            bisect: 0,
         }
     }
 
@@ -67,7 +70,8 @@ impl<T: Real> Prepared<T> {
         let (w, h) = (opts.width as usize, opts.height as usize);
         frame.resize(opts.width, opts.height);
         let rays = self.scene.camera.rays(opts.width, opts.height);
-        let params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
+        let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
+        params.bisect = self.bisect;
         let stats = frame
             .rgba
             .par_chunks_mut(w * 4 * BAND_ROWS)

@@ -401,12 +401,24 @@ fn apply_march(s: &mut Scene, m: &Map) -> Rr<()> {
                     o => return fail(format!("march: step_cap must be \"miss\" or \"best\", got \"{o}\"")),
                 }
             }
+            "bounds" => {
+                ms.bounds = v
+                    .as_bool()
+                    .or_else(|_| fail(format!("march: bounds must be true or false, got {}", v.type_name())))?
+            }
+            "cone" => {
+                ms.cone = v
+                    .as_bool()
+                    .or_else(|_| fail(format!("march: cone must be true or false, got {}", v.type_name())))?
+            }
             "refine" => {
-                ms.refine = v.as_bool().or_else(|_| fail(format!("march: refine must be true or false, got {}", v.type_name())))?
+                ms.refine = v
+                    .as_bool()
+                    .or_else(|_| fail(format!("march: refine must be true or false, got {}", v.type_name())))?
             }
             other => {
                 return fail(format!(
-                    "march: unknown setting '{other}' (known: max_steps, epsilon, epsilon_mode, min_dist, max_dist, omega, normals, normal_epsilon, step_cap, refine)"
+                    "march: unknown setting '{other}' (known: max_steps, epsilon, epsilon_mode, min_dist, max_dist, omega, normals, normal_epsilon, step_cap, refine, cone, bounds)"
                 ));
             }
         }

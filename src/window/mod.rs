@@ -2,11 +2,11 @@
 //! reload of the scene file, views, render scale, a HUD in the title and an optional overlay, and
 //! a headless mode (`frames`, `screenshot`) for tests and benchmarks.
 
-mod font;
 mod orbit;
 
 pub use orbit::Orbit;
 
+use crate::font;
 use crate::lanes::f32x8;
 use crate::render::{Backend, Frame, Prepared, RenderOptions, View};
 use crate::scene::{Scene, SceneScript, ScriptError, load_script};

@@ -23,6 +23,10 @@ pub enum Command {
     Bench(BenchArgs),
     /// Open a real-time window (needs an X11 display; Xvfb works for headless runs).
     Window(WindowArgs),
+    /// Compare the SIMD render with the f64 reference renderer.
+    Error(ErrorArgs),
+    /// Sweep march settings: run time against error, with the Pareto front.
+    Pareto(ParetoArgs),
     /// List the built-in scenes.
     Scenes,
 }
@@ -54,7 +58,7 @@ pub struct RenderArgs {
     /// Worker threads (0 = one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// color, depth, steps or normals.
+    /// color, depth, steps, normals, or error (against the f64 reference).
     #[arg(long, default_value = "color")]
     pub view: String,
     /// Print one JSON object on stdout.
@@ -69,6 +73,33 @@ pub struct BenchArgs {
     /// Frames per backend.
     #[arg(long, default_value_t = 7)]
     pub frames: usize,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ErrorArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Also write the error picture here.
+    #[arg(short, long)]
+    pub output: Option<String>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ParetoArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Directory for pareto.csv and pareto.png.
+    #[arg(short, long, default_value = "pareto")]
+    pub output: String,
+    /// Timed renders per setting (the median is kept).
+    #[arg(long, default_value_t = 3)]
+    pub repeats: usize,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

@@ -3,6 +3,7 @@
 
 mod args;
 mod bench;
+mod quality_cmd;
 mod render_cmd;
 mod window_cmd;
 
@@ -49,6 +50,8 @@ fn main() -> ExitCode {
         Some(Command::Render(a)) => render_cmd::run(a),
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Window(a)) => window_cmd::run(a),
+        Some(Command::Error(a)) => quality_cmd::error(a),
+        Some(Command::Pareto(a)) => quality_cmd::pareto(a),
         Some(Command::Scenes) => {
             for (name, about, _) in octomarch::scene::BUILTIN_SCENES {
                 println!("{name:10} {about}");

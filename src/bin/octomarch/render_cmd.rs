@@ -50,12 +50,24 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
     let (w, h) = parse_size(&a.scene.size)?;
     let t = check_time(a.scene.time)?;
     let backend = parse_backend(&a.backend)?;
-    let view = View::parse(&a.view)
-        .ok_or_else(|| Failure::input(format!("--view: expected color, depth, steps or normals, got '{}'", a.view)))?;
+    let error_view = a.view == "error";
+    let view = if error_view { Some(View::Color) } else { View::parse(&a.view) }.ok_or_else(|| {
+        Failure::input(format!("--view: expected color, depth, steps, normals or error, got '{}'", a.view))
+    })?;
     let pool = pool(a.threads)?;
     let scene = load_scene(&a.scene.scene, t)?;
     let opts = RenderOptions { width: w, height: h, backend, view };
-    let frame = pool.install(|| octomarch::render(&scene, &opts));
+    let mut frame = pool.install(|| octomarch::render(&scene, &opts));
+    if error_view {
+        let reference = pool.install(|| octomarch::quality::render_reference(&scene, &opts));
+        let e = octomarch::quality::compare(&frame, &reference);
+        eprintln!(
+            "error view: hit mismatch {:.4} %, PSNR {:.1} dB (grey: colour error x8, red: missed surface, blue: phantom surface)",
+            e.hit_mismatch * 100.0,
+            e.psnr_db
+        );
+        frame.rgba = octomarch::quality::error_image(&frame, &reference);
+    }
     write_png(&frame, &a.output)?;
     let s = &frame.stats;
     if a.json {

@@ -1,0 +1,161 @@
+//! `octomarch error` and `octomarch pareto`: accuracy against the f64 reference.
+
+use crate::Failure;
+use crate::args::{ErrorArgs, ParetoArgs, check_time, parse_size, pool};
+use crate::render_cmd::write_png;
+use octomarch::march::MarchSettings;
+use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, sweep};
+use octomarch::{RenderOptions, load_scene, render};
+use serde_json::json;
+use std::io::Write;
+use std::time::Instant;
+
+/// PSNR for JSON: identical frames (infinite PSNR) report 999.
+fn db(v: f64) -> f64 {
+    if v.is_finite() { v } else { 999.0 }
+}
+
+pub fn error(a: ErrorArgs) -> Result<(), Failure> {
+    let (w, h) = parse_size(&a.scene.size)?;
+    let t = check_time(a.scene.time)?;
+    let scene = load_scene(&a.scene.scene, t)?;
+    let all = pool(0)?;
+    let opts = RenderOptions::new(w, h);
+    // The SIMD time is the median of three renders after a warm-up.
+    let (frame, ms) = all.install(|| {
+        let mut f = render(&scene, &opts);
+        let mut times: Vec<f64> = (0..3)
+            .map(|_| {
+                let s = Instant::now();
+                f = render(&scene, &opts);
+                s.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        (f, times[1])
+    });
+    let reference = all.install(|| render_reference(&scene, &opts));
+    let e = compare(&frame, &reference);
+    if let Some(out) = &a.output {
+        let mut img = frame.clone();
+        img.rgba = error_image(&frame, &reference);
+        write_png(&img, out)?;
+    }
+    if a.json {
+        let v = json!({
+            "scene": a.scene.scene, "width": w, "height": h, "time": t,
+            "hit_mismatch": e.hit_mismatch, "depth_rel_rmse": e.depth_rel_rmse, "psnr_db": db(e.psnr_db),
+            "max_abs_err": e.max_abs_err, "ms": ms, "reference_ms": reference.stats.ms,
+            "steps_per_ray": frame.stats.steps_per_ray(), "nan_pixels": frame.stats.nan_pixels,
+        });
+        println!("{v}");
+    }
+    eprintln!(
+        "{} at t={t}: hit mismatch {:.4} %, depth rel. RMSE {:.2e}, PSNR {:.1} dB, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
+        a.scene.scene,
+        e.hit_mismatch * 100.0,
+        e.depth_rel_rmse,
+        e.psnr_db,
+        e.max_abs_err,
+        reference.stats.ms
+    );
+    Ok(())
+}
+
+pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
+    let (w, h) = parse_size(&a.scene.size)?;
+    let t = check_time(a.scene.time)?;
+    if a.repeats == 0 || a.repeats > 100 {
+        return Err(Failure::input(format!("--repeats: expected 1..=100, got {}", a.repeats)));
+    }
+    let scene = load_scene(&a.scene.scene, t)?;
+    let dir = std::path::Path::new(&a.output);
+    std::fs::create_dir_all(dir).map_err(|e| Failure::input(format!("-o: cannot create {}: {e}", dir.display())))?;
+    let all = pool(0)?;
+    let opts = RenderOptions::new(w, h);
+    let grid = settings_grid(&scene.march);
+    let (points, reference_ms) = all.install(|| {
+        sweep(&scene, &opts, &grid, a.repeats, |done, total| {
+            if done % 32 == 0 || done == total {
+                eprint!("\rpareto {}: {done}/{total} settings", a.scene.scene);
+                let _ = std::io::stderr().flush();
+            }
+        })
+    });
+    eprintln!();
+    let article =
+        MarchSettings { min_dist: scene.march.min_dist, max_dist: scene.march.max_dist, ..MarchSettings::ARTICLE };
+    let default =
+        MarchSettings { min_dist: scene.march.min_dist, max_dist: scene.march.max_dist, ..MarchSettings::default() };
+    let mut csv = String::from(
+        "epsilon_mode,epsilon,omega,max_steps,normals,step_cap,refine,bounds,cone,ms,steps_per_ray,psnr_db,hit_mismatch,depth_rel_rmse,max_abs_err,on_front,is_article,is_default\n",
+    );
+    for p in &points {
+        let s = p.settings_json();
+        csv += &format!(
+            "{},{},{},{},{},{},{},{},{},{:.4},{:.3},{:.3},{:.6},{:.3e},{:.4},{},{},{}\n",
+            s["epsilon_mode"].as_str().unwrap_or(""),
+            p.settings.epsilon,
+            p.settings.omega,
+            p.settings.max_steps,
+            s["normals"].as_str().unwrap_or(""),
+            s["step_cap"].as_str().unwrap_or(""),
+            p.settings.refine,
+            p.settings.bounds,
+            p.settings.cone,
+            p.ms,
+            p.steps_per_ray,
+            db(p.error.psnr_db),
+            p.error.hit_mismatch,
+            p.error.depth_rel_rmse,
+            p.error.max_abs_err,
+            p.on_front,
+            p.settings == article,
+            p.settings == default
+        );
+    }
+    let write = |name: &str, bytes: &[u8]| {
+        std::fs::write(dir.join(name), bytes).map_err(|e| Failure::runtime(format!("cannot write {name}: {e}")))
+    };
+    write("pareto.csv", csv.as_bytes())?;
+    let title = format!("octomarch pareto: {} at t={t}, {w}x{h}, {} settings", a.scene.scene, points.len());
+    plot_pareto(&points, &article, &default, &title, &dir.join("pareto.png"))
+        .map_err(|e| Failure::runtime(format!("cannot write pareto.png: {e}")))?;
+    let mut front: Vec<_> = points.iter().filter(|p| p.on_front).collect();
+    front.sort_by(|a, b| a.ms.total_cmp(&b.ms));
+    eprintln!("front ({} of {} settings; reference {reference_ms:.0} ms):", front.len(), points.len());
+    for p in &front {
+        eprintln!(
+            "  {:7.2} ms  {:6.1} dB  {:7.4} % mismatch  {}",
+            p.ms,
+            p.error.psnr_db,
+            p.error.hit_mismatch * 100.0,
+            p.settings_json()
+        );
+    }
+    for (name, s) in [("article", &article), ("default", &default)] {
+        if let Some(p) = points.iter().find(|p| p.settings == *s) {
+            eprintln!(
+                "  {name}: {:.2} ms, {:.1} dB, {:.4} % mismatch",
+                p.ms,
+                p.error.psnr_db,
+                p.error.hit_mismatch * 100.0
+            );
+        }
+    }
+    if a.json {
+        let row = |p: &octomarch::quality::ParetoPoint| {
+            json!({"settings": p.settings_json(), "ms": p.ms, "psnr_db": db(p.error.psnr_db),
+                   "hit_mismatch": p.error.hit_mismatch, "depth_rel_rmse": p.error.depth_rel_rmse,
+                   "steps_per_ray": p.steps_per_ray})
+        };
+        let v = json!({
+            "scene": a.scene.scene, "width": w, "height": h, "time": t, "reference_ms": reference_ms,
+            "points": points.iter().map(row).collect::<Vec<_>>(),
+            "front": front.iter().map(|p| row(p)).collect::<Vec<_>>(),
+            "csv": dir.join("pareto.csv").display().to_string(), "plot": dir.join("pareto.png").display().to_string(),
+        });
+        println!("{v}");
+    }
+    Ok(())
+}

@@ -1,0 +1,69 @@
+//! Error of a frame against the reference frame.
+
+use crate::render::Frame;
+
+/// How far a frame is from the reference.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct ErrorReport {
+    /// Fraction of pixels hit in one frame and missed in the other.
+    pub hit_mismatch: f64,
+    /// Root mean square of (depth − reference depth) / reference depth over pixels both hit.
+    pub depth_rel_rmse: f64,
+    /// Peak signal-to-noise ratio over RGB, dB (infinite for identical frames).
+    pub psnr_db: f64,
+    /// Largest absolute channel difference, in [0, 1].
+    pub max_abs_err: f64,
+}
+
+/// Compares `test` with `reference` (same size).
+pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
+    assert_eq!((test.width, test.height), (reference.width, reference.height), "frames of different sizes");
+    let n = test.depth.len();
+    let (mut mismatch, mut both, mut depth_se) = (0usize, 0usize, 0.0f64);
+    for i in 0..n {
+        match (test.is_hit(i), reference.is_hit(i)) {
+            (true, true) => {
+                let r = reference.depth[i] as f64;
+                let e = (test.depth[i] as f64 - r) / r.max(1e-12);
+                depth_se += e * e;
+                both += 1;
+            }
+            (false, false) => {}
+            _ => mismatch += 1,
+        }
+    }
+    let (mut se, mut max) = (0.0f64, 0u8);
+    for (a, b) in test.rgba.chunks_exact(4).zip(reference.rgba.chunks_exact(4)) {
+        for c in 0..3 {
+            let d = a[c].abs_diff(b[c]);
+            max = max.max(d);
+            se += (d as f64) * (d as f64);
+        }
+    }
+    let mse = se / (3 * n).max(1) as f64;
+    ErrorReport {
+        hit_mismatch: mismatch as f64 / n.max(1) as f64,
+        depth_rel_rmse: if both > 0 { (depth_se / both as f64).sqrt() } else { 0.0 },
+        psnr_db: if mse == 0.0 { f64::INFINITY } else { 10.0 * (255.0 * 255.0 / mse).log10() },
+        max_abs_err: max as f64 / 255.0,
+    }
+}
+
+/// An error picture: the colour difference amplified 8× in grey; red where only the reference
+/// hits (a missed surface), blue where only the frame hits (a phantom surface).
+pub fn error_image(test: &Frame, reference: &Frame) -> Vec<u8> {
+    let mut out = vec![0u8; test.rgba.len()];
+    for i in 0..test.depth.len() {
+        let px = match (test.is_hit(i), reference.is_hit(i)) {
+            (false, true) => [255, 0, 0],
+            (true, false) => [0, 96, 255],
+            _ => {
+                let d = (0..3).map(|c| test.rgba[i * 4 + c].abs_diff(reference.rgba[i * 4 + c])).max().unwrap_or(0);
+                let g = (d as u32 * 8).min(255) as u8;
+                [g, g, g]
+            }
+        };
+        out[i * 4..i * 4 + 4].copy_from_slice(&[px[0], px[1], px[2], 255]);
+    }
+    out
+}

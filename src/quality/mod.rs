@@ -1,0 +1,12 @@
+//! Accuracy: the f64 reference renderer, error metrics against it, and the sweep of run time
+//! against error that octomarch's default settings were chosen from.
+
+mod metrics;
+mod pareto;
+mod plot;
+mod reference;
+
+pub use metrics::{ErrorReport, compare, error_image};
+pub use pareto::{ParetoPoint, pareto_front, settings_grid, sweep};
+pub use plot::plot_pareto;
+pub use reference::{reference_settings, render_reference};

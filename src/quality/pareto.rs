@@ -1,0 +1,134 @@
+//! Run time against error: render a scene under a grid of march settings, time each (median of
+//! several SIMD renders on the current pool), measure its error against the reference, and mark
+//! the Pareto front (no other setting is faster *and* at least as accurate).
+
+use super::metrics::{ErrorReport, compare};
+use super::reference::render_reference;
+use crate::lanes::f32x8;
+use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
+use crate::render::{Frame, Prepared, RenderOptions};
+use crate::scene::Scene;
+use std::time::Instant;
+
+/// One setting's cost and error.
+#[derive(Clone, Debug)]
+pub struct ParetoPoint {
+    /// The march settings.
+    pub settings: MarchSettings,
+    /// Median SIMD render time, ms.
+    pub ms: f64,
+    /// Mean steps per ray.
+    pub steps_per_ray: f64,
+    /// Error against the reference.
+    pub error: ErrorReport,
+    /// On the Pareto front of (ms ↓, PSNR ↑, hit mismatch ↓).
+    pub on_front: bool,
+}
+
+impl ParetoPoint {
+    /// The settings as a JSON object (the scene language's `march` keys).
+    pub fn settings_json(&self) -> serde_json::Value {
+        settings_json(&self.settings)
+    }
+}
+
+/// March settings as a JSON object with the scene language's keys.
+pub fn settings_json(s: &MarchSettings) -> serde_json::Value {
+    serde_json::json!({
+        "max_steps": s.max_steps,
+        "epsilon": s.epsilon,
+        "epsilon_mode": match s.epsilon_mode { EpsilonMode::Absolute => "absolute", EpsilonMode::Pixel => "pixel" },
+        "omega": s.omega,
+        "normals": match s.normals { NormalMode::Central => "central", NormalMode::Tetra => "tetra" },
+        "normal_epsilon": s.normal_epsilon,
+        "step_cap": match s.step_cap { StepCap::Miss => "miss", StepCap::Best => "best" },
+        "refine": s.refine,
+        "bounds": s.bounds,
+        "cone": s.cone,
+    })
+}
+
+/// The sweep: ε on an absolute and a pixel ladder, ω ∈ {1, 1.2, 1.4, 1.6}, three step caps,
+/// both normal stencils, the article's cap rule against best-candidate-plus-refinement, and the
+/// skipping: none (the article's loop), bounds, bounds and cone pre-pass. The distance range
+/// stays the scene's.
+pub fn settings_grid(base: &MarchSettings) -> Vec<MarchSettings> {
+    let mut eps: Vec<(EpsilonMode, f64)> = [1e-3, 1e-4, 1e-5].iter().map(|&e| (EpsilonMode::Absolute, e)).collect();
+    eps.extend([0.1, 0.03, 0.01, 0.003].iter().map(|&e| (EpsilonMode::Pixel, e)));
+    let mut grid = Vec::new();
+    for &(epsilon_mode, epsilon) in &eps {
+        for omega in [1.0, 1.2, 1.4, 1.6] {
+            for max_steps in [64, 255, 512] {
+                for normals in [NormalMode::Central, NormalMode::Tetra] {
+                    for (step_cap, refine) in [(StepCap::Miss, false), (StepCap::Best, true)] {
+                        for (bounds, cone) in [(false, false), (true, false), (true, true)] {
+                            let s = MarchSettings {
+                                max_steps,
+                                epsilon,
+                                epsilon_mode,
+                                omega,
+                                normals,
+                                step_cap,
+                                refine,
+                                ..*base
+                            };
+                            grid.push(MarchSettings { bounds, cone, ..s });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    grid
+}
+
+/// Renders the reference once, then every setting of `grid`; `progress(done, total)` is called
+/// after each. Returns the points (front marked) and the reference's render time in ms.
+pub fn sweep(
+    scene: &Scene,
+    opts: &RenderOptions,
+    grid: &[MarchSettings],
+    repeats: usize,
+    mut progress: impl FnMut(usize, usize),
+) -> (Vec<ParetoPoint>, f64) {
+    let reference = render_reference(scene, opts);
+    let mut frame = Frame::new(opts.width, opts.height);
+    let mut points = Vec::with_capacity(grid.len());
+    for (i, settings) in grid.iter().enumerate() {
+        let mut s = scene.clone();
+        s.march = *settings;
+        let p = Prepared::<f32x8>::new(&s);
+        p.render_into(opts, &mut frame);
+        let mut times: Vec<f64> = (0..repeats.max(1))
+            .map(|_| {
+                let start = Instant::now();
+                p.render_into(opts, &mut frame);
+                start.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        points.push(ParetoPoint {
+            settings: *settings,
+            ms: times[times.len() / 2],
+            steps_per_ray: frame.stats.steps_per_ray(),
+            error: compare(&frame, &reference),
+            on_front: false,
+        });
+        progress(i + 1, grid.len());
+    }
+    pareto_front(&mut points);
+    (points, reference.stats.ms)
+}
+
+/// Marks the points no other point dominates in (ms ↓, PSNR ↑, hit mismatch ↓).
+pub fn pareto_front(points: &mut [ParetoPoint]) {
+    let key = |p: &ParetoPoint| (p.ms, p.error.psnr_db.min(1e9), p.error.hit_mismatch);
+    let keys: Vec<_> = points.iter().map(key).collect();
+    for (i, p) in points.iter_mut().enumerate() {
+        let (ms, db, mm) = keys[i];
+        p.on_front = !keys
+            .iter()
+            .enumerate()
+            .any(|(j, &(m2, d2, h2))| j != i && m2 <= ms && d2 >= db && h2 <= mm && (m2 < ms || d2 > db || h2 < mm));
+    }
+}
