@@ -14,7 +14,7 @@ pub type Eval<T> = Box<dyn Fn(&V3<T>) -> T + Send + Sync>;
 pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
     match s.node() {
         Node::Primitive(p) => primitive(p),
-        Node::Union(c) => nary::<T, true>(c),
+        Node::Union(c) => super::union::union(c).unwrap_or_else(|| nary::<T, true>(c)),
         Node::Intersect(c) => nary::<T, false>(c),
         Node::Difference(a, b) => {
             let (a, b) = (compile::<T>(a), compile::<T>(b));
@@ -28,6 +28,9 @@ pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
                 Blend::Intersect => Box::new(move |p| smooth_max(fa(p), fb(p), k, inv_k)),
                 Blend::Difference => Box::new(move |p| smooth_max(fa(p), -fb(p), k, inv_k)),
             }
+        }
+        Node::Rigid { child, offset, .. } if matches!(child.node(), Node::Primitive(Primitive::Sphere { .. })) => {
+            sphere_at::<T>(child, *offset)
         }
         Node::Rigid { child, rot, offset } => {
             let f = compile::<T>(child);
@@ -105,6 +108,26 @@ fn primitive<T: Real>(p: &Primitive) -> Eval<T> {
 
 /// `min` (union) or `max` (intersection) over the children; a const parameter rather than a
 /// function pointer, so the operation inlines.
+/// A sphere centred at `c` (camera-relative). When the sphere is large next to its distance from
+/// the camera (a planet under it), `|q − c| − r` would cancel two large numbers; the form
+/// `(|q|² − 2 q·c + (|c|² − r²)) / (|q − c| + r)` keeps the cancellation in f64, at compile time.
+fn sphere_at<T: Real>(sphere: &Sdf, c: DVec3) -> Eval<T> {
+    let Node::Primitive(Primitive::Sphere { r }) = *sphere.node() else { return compile(sphere) };
+    let cc = V3::<T>::splat(c);
+    let rr = T::splat(r);
+    if r < 0.5 * c.length() {
+        return Box::new(move |q| (*q - cc).length() - rr);
+    }
+    let k = T::splat(c.length_squared() - r * r);
+    let two_c = V3::<T>::splat(2.0 * c);
+    // Components are held within ±1e15 so |q|² cannot overflow f32 (∞/∞ would be NaN).
+    let lim = T::splat(1e15);
+    Box::new(move |q| {
+        let q = V3::new(lim.min((-lim).max(q.x)), lim.min((-lim).max(q.y)), lim.min((-lim).max(q.z)));
+        (q.dot(q - two_c) + k) / ((q - cc).length() + rr)
+    })
+}
+
 fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     let op = |a: T, b: T| if UNION { a.min(b) } else { a.max(b) };
     let mut fs: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();

@@ -4,6 +4,7 @@
 
 mod distance;
 mod material;
+mod union;
 
 pub use distance::{Eval, compile};
 pub use material::{MaterialEval, MaterialTable, compile_materials};

@@ -10,6 +10,7 @@ mod domain;
 mod error;
 mod material;
 mod primitives;
+mod prune;
 mod relocate;
 mod simplify;
 mod transform;
@@ -19,6 +20,7 @@ pub use csg::Blend;
 pub use error::{MAX_PARAM, SdfError};
 pub use material::{Material, Rgb};
 pub use primitives::{box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere, torus};
+pub use prune::{PruneBox, prune_box};
 pub use relocate::relocate;
 pub use simplify::simplify;
 

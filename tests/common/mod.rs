@@ -74,6 +74,19 @@ pub fn catalogue() -> Vec<(&'static str, Sdf)> {
         ("twist", box3(dvec3(0.4, 1.0, 0.2)).unwrap().twist(1.5).unwrap()),
         ("bend", box3(dvec3(1.0, 0.1, 0.2)).unwrap().bend(0.8).unwrap()),
         ("material", b().material(Material::unlit(dvec3(1.0, 0.0, 0.0)).unwrap())),
+        ("union_bvh", {
+            let mut parts: Vec<Sdf> = (0..14)
+                .map(|i| {
+                    let a = i as f64 * 0.45;
+                    let shape = if i % 2 == 0 { s(0.25) } else { box3(dvec3(0.2, 0.15, 0.25)).unwrap() };
+                    shape.translate(dvec3(1.6 * a.cos(), 0.1 * i as f64 - 0.6, 1.6 * a.sin())).unwrap()
+                })
+                .collect();
+            parts.push(plane(dvec3(0.0, 1.0, 0.0), -1.5).unwrap());
+            parts.push(ellipsoid(dvec3(0.3, 0.6, 0.2)).unwrap().scale_xyz(dvec3(1.0, 0.5, 2.0)).unwrap());
+            Sdf::union_all(&parts).unwrap()
+        }),
+        ("large_sphere", s(100.0).translate(dvec3(0.0, -100.5, 0.3)).unwrap()),
         ("nested", {
             let nut =
                 cube(0.9).unwrap().intersect(&s(1.2)).difference(&cylinder(0.5, 1.0).unwrap().rotate_x(1.57).unwrap());

@@ -1,0 +1,107 @@
+//! Unions of many shapes: a bounding-volume hierarchy over the children's prune boxes. A subtree
+//! is skipped when, on every lane, κ·dist(p, box) is at least the running minimum (and p is
+//! outside the box), which cannot change the result: the union stays exact, only cheaper.
+
+use super::distance::{Eval, compile};
+use crate::lanes::{Real, V3};
+use crate::sdf::{PruneBox, Sdf, box_distance, prune_box};
+
+/// Below this many boxed children a flat loop is cheaper than the hierarchy.
+const MIN_CHILDREN: usize = 6;
+/// Children per leaf.
+const LEAF: usize = 3;
+
+struct Bvh<T: Real> {
+    c: V3<T>,
+    h: V3<T>,
+    kappa: T,
+    kind: Kind<T>,
+}
+
+enum Kind<T: Real> {
+    Leaf(Vec<Eval<T>>),
+    Split(Box<Bvh<T>>, Box<Bvh<T>>),
+}
+
+impl<T: Real> Bvh<T> {
+    fn build(mut items: Vec<(PruneBox, Eval<T>)>) -> Bvh<T> {
+        let aabb = items.iter().map(|(b, _)| b.aabb).reduce(|a, b| a.union(&b)).expect("non-empty");
+        let kappa = items.iter().map(|(b, _)| b.kappa).fold(1.0, f64::min);
+        let (c, h) = (V3::splat(aabb.center()), V3::splat(aabb.half_extents()));
+        let kind = if items.len() <= LEAF {
+            Kind::Leaf(items.into_iter().map(|(_, f)| f).collect())
+        } else {
+            // Split at the median centre along the axis where the centres spread most.
+            let centres: Vec<_> = items.iter().map(|(b, _)| b.aabb.center()).collect();
+            let lo = centres.iter().copied().reduce(|a, b| a.min(b)).expect("non-empty");
+            let hi = centres.iter().copied().reduce(|a, b| a.max(b)).expect("non-empty");
+            let spread = hi - lo;
+            let axis = if spread.x >= spread.y && spread.x >= spread.z {
+                0
+            } else if spread.y >= spread.z {
+                1
+            } else {
+                2
+            };
+            items.sort_by(|(a, _), (b, _)| a.aabb.center()[axis].total_cmp(&b.aabb.center()[axis]));
+            let right = items.split_off(items.len() / 2);
+            Kind::Split(Box::new(Bvh::build(items)), Box::new(Bvh::build(right)))
+        };
+        Bvh { c, h, kappa: T::splat(kappa), kind }
+    }
+
+    /// Lower bound of every child below, lane by lane (0 inside the box).
+    #[inline]
+    fn bound(&self, p: &V3<T>) -> T {
+        self.kappa * box_distance(*p - self.c, self.h).max(T::zero())
+    }
+
+    fn visit(&self, p: &V3<T>, lb: T, d: &mut T) {
+        if !T::any(lb.lt(*d) | lb.le(T::zero())) {
+            return;
+        }
+        match &self.kind {
+            Kind::Leaf(fs) => {
+                for f in fs {
+                    *d = d.min(f(p));
+                }
+            }
+            Kind::Split(a, b) => {
+                let (la, lbb) = (a.bound(p), b.bound(p));
+                // Nearer subtree first, judged on the first lane: it lowers d for the other.
+                if la.lane(0) <= lbb.lane(0) {
+                    a.visit(p, la, d);
+                    b.visit(p, lbb, d);
+                } else {
+                    b.visit(p, lbb, d);
+                    a.visit(p, la, d);
+                }
+            }
+        }
+    }
+}
+
+/// The union of `children`, with a hierarchy when enough of them have prune boxes.
+pub(super) fn union<T: Real>(children: &[Sdf]) -> Option<Eval<T>> {
+    let boxes: Vec<Option<PruneBox>> = children.iter().map(prune_box).collect();
+    if boxes.iter().filter(|b| b.is_some()).count() < MIN_CHILDREN {
+        return None;
+    }
+    let mut always = Vec::new();
+    let mut items = Vec::new();
+    for (c, b) in children.iter().zip(boxes) {
+        match b {
+            Some(b) => items.push((b, compile::<T>(c))),
+            None => always.push(compile::<T>(c)),
+        }
+    }
+    let bvh = Bvh::build(items);
+    Some(Box::new(move |p| {
+        let mut d = T::splat(f64::INFINITY);
+        for f in &always {
+            d = d.min(f(p));
+        }
+        bvh.visit(p, bvh.bound(p), &mut d);
+        d
+    }))
+}

@@ -1,0 +1,61 @@
+//! The numerical stress suite (`scenes/stress/*.rhai`): every scene renders with no NaN pixel and
+//! no panic, within an error bound against the f64 reference that each case states.
+
+mod common;
+
+use octomarch::quality::{compare, render_reference};
+use octomarch::{RenderOptions, load_scene, render};
+
+/// (scene, largest hit mismatch, smallest PSNR in dB, why the bound is what it is)
+const CASES: &[(&str, f64, f64, &str)] = &[
+    ("far_from_origin", 0.0005, 45.0, "camera-relative evaluation keeps f32 precision 1e5 units out"),
+    ("grazing_floor", 0.01, 25.0, "the horizon row: rays reaching the step cap keep their best point"),
+    ("inside_solid", 0.0, 60.0, "every ray starts inside and hits at t = 0"),
+    ("planet", 0.005, 32.0, "the horizon row again; the surface itself is resolved"),
+    ("stretched", 0.0005, 55.0, "the 1000:1 bound is loose but safe"),
+    ("thin_shell", 0.0005, 42.0, "the rim is 1/1000 thick"),
+    ("tiny_blends", 0.0005, 48.0, "k = 1e-6 blends behave like plain CSG"),
+    ("tiny_far_sphere", 0.0005, 60.0, "a few pixels across"),
+    ("twist_bend", 0.0005, 45.0, "local Lipschitz correction of the warps"),
+    ("union400", 0.0005, 42.0, "the hierarchy skips far children exactly"),
+];
+
+#[test]
+fn every_stress_scene_renders_cleanly_within_its_bound() {
+    let opts = RenderOptions::new(320, 180);
+    for &(name, max_mismatch, min_psnr, why) in CASES {
+        let path = format!("{}/scenes/stress/{name}.rhai", env!("CARGO_MANIFEST_DIR"));
+        let scene = load_scene(&path, 0.0).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let frame = render(&scene, &opts);
+        let reference = render_reference(&scene, &opts);
+        let e = compare(&frame, &reference);
+        eprintln!("{name}: mismatch {:.4} %, PSNR {:.1} dB ({why})", e.hit_mismatch * 100.0, e.psnr_db);
+        assert_eq!(frame.stats.nan_pixels, 0, "{name}: NaN pixels");
+        assert_eq!(reference.stats.nan_pixels, 0, "{name}: NaN pixels in the reference");
+        assert!(frame.stats.hits > 0, "{name}: nothing in view");
+        assert!(
+            e.hit_mismatch <= max_mismatch,
+            "{name}: mismatch {:.4} % > {:.4} %",
+            e.hit_mismatch * 100.0,
+            max_mismatch * 100.0
+        );
+        assert!(e.psnr_db >= min_psnr, "{name}: PSNR {:.1} dB < {min_psnr}", e.psnr_db);
+    }
+}
+
+/// The same nut and camera at the origin and 1e5 units away give the same picture.
+#[test]
+fn far_scene_looks_like_the_same_scene_at_the_origin() {
+    let path = format!("{}/scenes/stress/far_from_origin.rhai", env!("CARGO_MANIFEST_DIR"));
+    let far_src = std::fs::read_to_string(&path).unwrap();
+    let near_src = far_src.replace("vec3(100000.0, 0.0, 100000.0)", "vec3(0.0, 0.0, 0.0)");
+    assert_ne!(far_src, near_src);
+    let limits = octomarch::scene::ScriptLimits::default();
+    let far = octomarch::run_script(&far_src, "far", 0.0, limits).unwrap();
+    let near = octomarch::run_script(&near_src, "near", 0.0, limits).unwrap();
+    let opts = RenderOptions::new(320, 180);
+    let (a, b) = (render(&far, &opts), render(&near, &opts));
+    let db = common::psnr(&a.rgba, &b.rgba);
+    assert!(db >= 40.0, "far vs near: {db:.1} dB");
+    assert!(common::hit_mismatch(&a, &b) <= 0.001);
+}
