@@ -13,6 +13,32 @@ pub const BUILTIN_SCENES: &[(&str, &str, &str)] = &[
         "primitives, smooth blends, domain operations, materials, shadows, AO",
         include_str!("../../scenes/showcase.rhai"),
     ),
+    (
+        "stress/far_from_origin",
+        "stress: the nut 1e5 units from the origin",
+        include_str!("../../scenes/stress/far_from_origin.rhai"),
+    ),
+    (
+        "stress/grazing_floor",
+        "stress: a floor to the horizon at a grazing angle",
+        include_str!("../../scenes/stress/grazing_floor.rhai"),
+    ),
+    ("stress/inside_solid", "stress: the camera inside a solid", include_str!("../../scenes/stress/inside_solid.rhai")),
+    (
+        "stress/planet",
+        "stress: a planet of radius 1e4 under the camera",
+        include_str!("../../scenes/stress/planet.rhai"),
+    ),
+    ("stress/stretched", "stress: non-uniform scale 1000:1", include_str!("../../scenes/stress/stretched.rhai")),
+    ("stress/thin_shell", "stress: a shell 1/1000 thick", include_str!("../../scenes/stress/thin_shell.rhai")),
+    ("stress/tiny_blends", "stress: smooth blends with k = 1e-6", include_str!("../../scenes/stress/tiny_blends.rhai")),
+    (
+        "stress/tiny_far_sphere",
+        "stress: a 1 cm sphere 80 units away",
+        include_str!("../../scenes/stress/tiny_far_sphere.rhai"),
+    ),
+    ("stress/twist_bend", "stress: twist and bend", include_str!("../../scenes/stress/twist_bend.rhai")),
+    ("stress/union400", "stress: a 400-node union built in a loop", include_str!("../../scenes/stress/union400.rhai")),
 ];
 
 /// The source of a built-in scene, by name.
