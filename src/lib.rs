@@ -24,6 +24,7 @@
 mod camera;
 pub mod compile;
 mod font;
+pub mod fuzzing;
 mod lanes;
 pub mod march;
 pub mod quality;

@@ -136,3 +136,53 @@ fn bad_input_exits_2_and_writes_nothing() {
     }
     assert_eq!(std::fs::read(d.join("keep.png")).unwrap(), b"precious");
 }
+
+#[test]
+fn error_pareto_and_check_json_fields() {
+    let d = tempdir("quality");
+    let out = octomarch(&["error", "part4", "--size", "96x54", "--json", "-o", "err.png"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    for f in ["hit_mismatch", "depth_rel_rmse", "psnr_db", "max_abs_err", "ms", "reference_ms"] {
+        assert!(v.get(f).is_some(), "error --json lacks {f}: {v}");
+    }
+    assert!(v["psnr_db"].as_f64().unwrap() > 30.0);
+    assert!(d.join("err.png").exists());
+
+    let out = octomarch(&["pareto", "part4", "--size", "32x18", "--repeats", "1", "-o", "par", "--json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    let points = v["points"].as_array().unwrap();
+    let front = v["front"].as_array().unwrap();
+    assert!(points.len() > 100 && !front.is_empty() && front.len() < points.len());
+    for f in ["settings", "ms", "psnr_db", "hit_mismatch"] {
+        assert!(points[0].get(f).is_some(), "pareto point lacks {f}");
+    }
+    let csv = std::fs::read_to_string(d.join("par/pareto.csv")).unwrap();
+    assert_eq!(csv.lines().count(), points.len() + 1);
+    assert!(image::open(d.join("par/pareto.png")).is_ok());
+
+    let out = octomarch(&["check", "part6", "--samples", "2000", "--json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    for f in ["samples", "nan", "max_lipschitz", "overestimations", "worst"] {
+        assert!(v.get(f).is_some(), "check --json lacks {f}: {v}");
+    }
+    assert_eq!((v["nan"].as_u64(), v["overestimations"].as_u64()), (Some(0), Some(0)));
+    assert!(v["worst"]["path"].as_str().unwrap().contains("material"));
+
+    let out = octomarch(&["render", "part4", "--size", "48x27", "--view", "error", "-o", "e.png"], &d);
+    assert!(out.status.success());
+}
+
+/// Every built-in scene (the article's parts, the showcase, the stress suite) passes `check`.
+#[test]
+fn every_builtin_scene_passes_check() {
+    let d = tempdir("checkall");
+    for (name, _, _) in octomarch::scene::BUILTIN_SCENES {
+        let out = octomarch(&["check", name, "--samples", "1500", "--json"], &d);
+        let v = json(&out);
+        assert!(out.status.success(), "{name}: {v}");
+        assert_eq!((v["nan"].as_u64(), v["overestimations"].as_u64()), (Some(0), Some(0)), "{name}");
+    }
+}

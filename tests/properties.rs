@@ -84,11 +84,6 @@ fn lipschitz_bound_holds_for_every_node() {
             let q = if i % 2 == 0 { rng.in_ball(p, 0.05) } else { rng.point(3.0) };
             let (fp, fq) = (f(p), f(q));
             let bound = l * (p - q).length();
-            // Repetition is discontinuous across cell walls (a lower bound, not Lipschitz there);
-            // the ball test below is what guarantees it is safe.
-            if name == "repeat" {
-                continue;
-            }
             assert!(
                 (fp - fq).abs() <= bound * (1.0 + 1e-9) + 1e-12,
                 "{name}: |f({p:?}) - f({q:?})| = {} > {bound}",

@@ -10,18 +10,34 @@ use glam::DVec3;
 /// A compiled distance function over lane type `T`.
 pub type Eval<T> = Box<dyn Fn(&V3<T>) -> T + Send + Sync>;
 
+/// Largest coordinate magnitude evaluated: points beyond are clamped onto this box first, so that
+/// squares cannot overflow f32 even under nested scaling (such points are far past any `max_dist`).
+pub const MAX_COORD: f64 = 1e12;
+
 /// Compiles a (preferably [simplified](crate::sdf::simplify)) tree into a closure over `T`.
+/// Finite points always give finite distances: coordinates are clamped to ±[`MAX_COORD`].
 pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
+    let f = node::<T>(s);
+    let lim = T::splat(MAX_COORD);
+    Box::new(move |p| {
+        // Constant first: the `a < b ? a : b` rule passes a NaN coordinate through.
+        let c = |v: T| lim.min((-lim).max(v));
+        f(&V3::new(c(p.x), c(p.y), c(p.z)))
+    })
+}
+
+/// Compiles one node (children recursively), without the root's clamp.
+pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
     match s.node() {
         Node::Primitive(p) => primitive(p),
         Node::Union(c) => super::union::union(c).unwrap_or_else(|| nary::<T, true>(c)),
         Node::Intersect(c) => nary::<T, false>(c),
         Node::Difference(a, b) => {
-            let (a, b) = (compile::<T>(a), compile::<T>(b));
+            let (a, b) = (node::<T>(a), node::<T>(b));
             Box::new(move |p| a(p).max(-b(p)))
         }
         Node::Smooth { blend, a, b, k } => {
-            let (fa, fb) = (compile::<T>(a), compile::<T>(b));
+            let (fa, fb) = (node::<T>(a), node::<T>(b));
             let (k, inv_k) = (T::splat(*k), T::splat(1.0 / *k));
             match blend {
                 Blend::Union => Box::new(move |p| smooth_min(fa(p), fb(p), k, inv_k)),
@@ -33,7 +49,7 @@ pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
             sphere_at::<T>(child, *offset)
         }
         Node::Rigid { child, rot, offset } => {
-            let f = compile::<T>(child);
+            let f = node::<T>(child);
             let off = V3::<T>::splat(*offset);
             if *rot == glam::DMat3::IDENTITY {
                 return Box::new(move |p| f(&(*p - off)));
@@ -43,19 +59,19 @@ pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
             Box::new(move |p| f(&(*p - off).mat_mul(&rows)))
         }
         Node::Scale { child, s } => {
-            let f = compile::<T>(child);
+            let f = node::<T>(child);
             let (s, inv) = (T::splat(*s), T::splat(1.0 / *s));
             Box::new(move |p| f(&(*p * inv)) * s)
         }
         Node::ScaleXyz { child, s } => {
-            let f = compile::<T>(child);
+            let f = node::<T>(child);
             let inv = V3::<T>::splat(DVec3::ONE / *s);
             let m = T::splat(s.min_element());
             Box::new(move |p| f(&p.mul_elem(inv)) * m)
         }
         Node::Repeat { child, period } => repeat(child, *period),
         Node::Mirror { child, axes } => {
-            let f = compile::<T>(child);
+            let f = node::<T>(child);
             let [ax, ay, az] = *axes;
             Box::new(move |p| {
                 let m = |v: T, on: bool| if on { v.abs() } else { v };
@@ -63,28 +79,28 @@ pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
             })
         }
         Node::Round { child, r } => {
-            let (f, r) = (compile::<T>(child), T::splat(*r));
+            let (f, r) = (node::<T>(child), T::splat(*r));
             Box::new(move |p| f(p) - r)
         }
         Node::Shell { child, thickness } => {
-            let (f, th) = (compile::<T>(child), T::splat(*thickness));
+            let (f, th) = (node::<T>(child), T::splat(*thickness));
             Box::new(move |p| f(p).abs() - th)
         }
         Node::Twist { child, k } => {
-            let (f, k) = (compile::<T>(child), *k);
+            let (f, k) = (node::<T>(child), *k);
             Box::new(move |p| {
                 let (q, rho) = twist_point(*p, k);
                 warp_correct(f(&q), rho, k)
             })
         }
         Node::Bend { child, k } => {
-            let (f, k) = (compile::<T>(child), *k);
+            let (f, k) = (node::<T>(child), *k);
             Box::new(move |p| {
                 let (q, rho) = bend_point(*p, k);
                 warp_correct(f(&q), rho, k)
             })
         }
-        Node::Material { child, .. } => compile(child),
+        Node::Material { child, .. } => node(child),
     }
 }
 
@@ -112,7 +128,7 @@ fn primitive<T: Real>(p: &Primitive) -> Eval<T> {
 /// the camera (a planet under it), `|q − c| − r` would cancel two large numbers; the form
 /// `(|q|² − 2 q·c + (|c|² − r²)) / (|q − c| + r)` keeps the cancellation in f64, at compile time.
 fn sphere_at<T: Real>(sphere: &Sdf, c: DVec3) -> Eval<T> {
-    let Node::Primitive(Primitive::Sphere { r }) = *sphere.node() else { return compile(sphere) };
+    let Node::Primitive(Primitive::Sphere { r }) = *sphere.node() else { return node(sphere) };
     let cc = V3::<T>::splat(c);
     let rr = T::splat(r);
     if r < 0.5 * c.length() {
@@ -130,7 +146,7 @@ fn sphere_at<T: Real>(sphere: &Sdf, c: DVec3) -> Eval<T> {
 
 fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     let op = |a: T, b: T| if UNION { a.min(b) } else { a.max(b) };
-    let mut fs: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();
+    let mut fs: Vec<Eval<T>> = children.iter().map(node::<T>).collect();
     if fs.len() == 2 {
         let (b, a) = (fs.pop().expect("two children"), fs.pop().expect("two children"));
         return Box::new(move |p| op(a(p), b(p)));
@@ -144,21 +160,25 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     })
 }
 
-/// Repetition: the copy in the point's own cell, guarded by the bounding boxes of the copies in the
-/// neighbouring cells on the near side. The child fits inside its cell (checked when the node was
-/// built), so every other copy lies beyond one of those boxes and the minimum never overestimates.
+/// Repetition, exact: the child fits inside its cell (checked when the node was built), so for
+/// every point of the child the nearest copy lies in the point's own cell or in the neighbouring
+/// cell on the near side, axis by axis. The minimum over those 2^k cells (k repeated axes) is the
+/// minimum over all copies: continuous, 1-Lipschitz, and exact where the child is.
 fn repeat<T: Real>(child: &Sdf, period: DVec3) -> Eval<T> {
-    let f = compile::<T>(child);
-    let b = child.bounds();
-    let (c, h) = (V3::<T>::splat(b.center()), V3::<T>::splat(b.half_extents()));
+    let f = node::<T>(child);
     let axes: Vec<(usize, T)> = (0..3).filter(|&a| period[a] > 0.0).map(|a| (a, T::splat(period[a]))).collect();
     Box::new(move |p| {
         let q = repeat_point(*p, period);
         let mut d = f(&q);
-        for &(a, per) in &axes {
-            let qa = q.get(a);
-            let n = q.with(a, qa - per * qa.sign_nonzero());
-            d = d.min(box_distance(n - c, h));
+        for combo in 1..(1usize << axes.len()) {
+            let mut n = q;
+            for (bit, &(a, per)) in axes.iter().enumerate() {
+                if combo & (1 << bit) != 0 {
+                    let qa = q.get(a);
+                    n = n.with(a, qa - per * qa.sign_nonzero());
+                }
+            }
+            d = d.min(f(&n));
         }
         d
     })

@@ -4,7 +4,7 @@
 use crate::lanes::{Real, V3};
 use crate::sdf::{Blend, Material, Node, Sdf, smooth_max, smooth_min};
 
-use super::distance::compile;
+use super::distance::node as compile;
 
 /// Distance and material id (as a float lane, exact for small integers) at a point.
 pub type MaterialEval<T> = Box<dyn Fn(&V3<T>) -> (T, T) + Send + Sync>;

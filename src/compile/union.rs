@@ -2,7 +2,7 @@
 //! is skipped when, on every lane, κ·dist(p, box) is at least the running minimum (and p is
 //! outside the box), which cannot change the result: the union stays exact, only cheaper.
 
-use super::distance::{Eval, compile};
+use super::distance::{Eval, node};
 use crate::lanes::{Real, V3};
 use crate::sdf::{PruneBox, Sdf, box_distance, prune_box};
 
@@ -91,8 +91,8 @@ pub(super) fn union<T: Real>(children: &[Sdf]) -> Option<Eval<T>> {
     let mut items = Vec::new();
     for (c, b) in children.iter().zip(boxes) {
         match b {
-            Some(b) => items.push((b, compile::<T>(c))),
-            None => always.push(compile::<T>(c)),
+            Some(b) => items.push((b, node::<T>(c))),
+            None => always.push(node::<T>(c)),
         }
     }
     let bvh = Bvh::build(items);

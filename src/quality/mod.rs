@@ -1,11 +1,13 @@
 //! Accuracy: the f64 reference renderer, error metrics against it, and the sweep of run time
 //! against error that octomarch's default settings were chosen from.
 
+mod check;
 mod metrics;
 mod pareto;
 mod plot;
 mod reference;
 
+pub use check::{CheckReport, NodeFindings, check};
 pub use metrics::{ErrorReport, compare, error_image};
 pub use pareto::{ParetoPoint, pareto_front, settings_grid, sweep};
 pub use plot::plot_pareto;

@@ -68,6 +68,7 @@ pub fn catalogue() -> Vec<(&'static str, Sdf)> {
         ("scale", b().scale(1.7).unwrap()),
         ("scale_xyz", b().scale_xyz(dvec3(2.0, 0.5, 1.2)).unwrap()),
         ("repeat", s(0.3).translate(dvec3(0.1, 0.0, 0.0)).unwrap().repeat(dvec3(1.0, 0.0, 0.8)).unwrap()),
+        ("repeat3", box3(dvec3(0.1, 0.3, 0.2)).unwrap().rotate_z(0.3).unwrap().repeat(dvec3(0.9, 1.0, 0.5)).unwrap()),
         ("mirror", s(0.4).translate(dvec3(0.7, 0.2, 0.0)).unwrap().mirror_x()),
         ("round", b().round(0.15).unwrap()),
         ("shell", s(0.8).shell(0.05).unwrap()),

@@ -27,6 +27,8 @@ pub enum Command {
     Error(ErrorArgs),
     /// Sweep march settings: run time against error, with the Pareto front.
     Pareto(ParetoArgs),
+    /// Sampling checks on every node: NaN, Lipschitz ratio, overestimation.
+    Check(CheckArgs),
     /// List the built-in scenes.
     Scenes,
 }
@@ -100,6 +102,22 @@ pub struct ParetoArgs {
     /// Timed renders per setting (the median is kept).
     #[arg(long, default_value_t = 3)]
     pub repeats: usize,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// A `.rhai` file or a built-in scene name (see `octomarch scenes`).
+    #[arg(default_value = "part6")]
+    pub scene: String,
+    /// Scene time in seconds.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub time: f64,
+    /// Points sampled at the root (each other node gets an eighth, at least 64).
+    #[arg(long, default_value_t = 20_000)]
+    pub samples: usize,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

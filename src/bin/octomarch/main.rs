@@ -52,9 +52,10 @@ fn main() -> ExitCode {
         Some(Command::Window(a)) => window_cmd::run(a),
         Some(Command::Error(a)) => quality_cmd::error(a),
         Some(Command::Pareto(a)) => quality_cmd::pareto(a),
+        Some(Command::Check(a)) => quality_cmd::check(a),
         Some(Command::Scenes) => {
             for (name, about, _) in octomarch::scene::BUILTIN_SCENES {
-                println!("{name:10} {about}");
+                println!("{name:24} {about}");
             }
             Ok(())
         }

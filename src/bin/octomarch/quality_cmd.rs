@@ -1,7 +1,7 @@
 //! `octomarch error` and `octomarch pareto`: accuracy against the f64 reference.
 
 use crate::Failure;
-use crate::args::{ErrorArgs, ParetoArgs, check_time, parse_size, pool};
+use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool};
 use crate::render_cmd::write_png;
 use octomarch::march::MarchSettings;
 use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, sweep};
@@ -156,6 +156,43 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
             "csv": dir.join("pareto.csv").display().to_string(), "plot": dir.join("pareto.png").display().to_string(),
         });
         println!("{v}");
+    }
+    Ok(())
+}
+
+pub fn check(a: CheckArgs) -> Result<(), Failure> {
+    let t = check_time(a.time)?;
+    if a.samples == 0 || a.samples > 10_000_000 {
+        return Err(Failure::input(format!("--samples: expected 1..=10000000, got {}", a.samples)));
+    }
+    let scene = load_scene(&a.scene, t)?;
+    let r = octomarch::quality::check(&scene.sdf, a.samples, 4096);
+    if a.json {
+        let v = json!({
+            "scene": a.scene, "samples": r.samples, "nan": r.nan, "max_lipschitz": r.max_lipschitz,
+            "overestimations": r.overestimations, "worst": r.worst, "nodes": r.nodes,
+            "declared_lipschitz": scene.sdf.lipschitz(),
+        });
+        println!("{v}");
+    }
+    eprintln!(
+        "{}: {} nodes, {} samples: {} NaN, {} overestimations, largest Lipschitz ratio {:.4} (declared {})",
+        a.scene,
+        r.nodes,
+        r.samples,
+        r.nan,
+        r.overestimations,
+        r.max_lipschitz,
+        scene.sdf.lipschitz()
+    );
+    if let Some(w) = &r.worst {
+        eprintln!(
+            "  worst node: {} (ratio {:.4}, {} overestimations, {} NaN)",
+            w.path, w.max_lipschitz, w.overestimations, w.nan
+        );
+    }
+    if r.nan > 0 || r.overestimations > 0 {
+        return Err(Failure::runtime(format!("{}: {} NaN, {} overestimations", a.scene, r.nan, r.overestimations)));
     }
     Ok(())
 }

@@ -1,0 +1,60 @@
+//! The fuzz targets' properties under proptest: the same functions the `fuzz/` crate runs, fed
+//! with deterministic pseudo-random bytes so `cargo test` checks them on every run. Inputs that
+//! once violated a property are kept in `regressions` below.
+
+use octomarch::fuzzing::properties as prop_fns;
+use proptest::prelude::*;
+
+fn bytes() -> impl Strategy<Value = Vec<u8>> {
+    proptest::collection::vec(any::<u8>(), 16..768)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 192, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn eval_finite(data in bytes()) { prop_fns::eval_finite(&data); }
+
+    #[test]
+    fn no_overestimate(data in bytes()) { prop_fns::no_overestimate(&data); }
+
+    #[test]
+    fn simd_matches_scalar(data in bytes()) { prop_fns::simd_matches_scalar(&data); }
+
+    #[test]
+    fn march_packet(data in bytes()) { prop_fns::march_packet(&data); }
+
+    #[test]
+    fn scene_script_bytes(data in bytes()) { prop_fns::scene_script(&data); }
+
+    #[test]
+    fn scene_script_mutated(cut in 0usize..400, junk in "[a-z0-9(){}.,;|&+*/ -]{0,12}") {
+        // Valid scripts with a splice of junk: parse errors, type errors and runtime errors.
+        let src = octomarch::scene::builtin_source("part6").unwrap_or_default();
+        let cut = cut.min(src.len());
+        let cut = (0..=cut).rev().find(|&i| src.is_char_boundary(i)).unwrap_or(0);
+        let mutated = format!("{}{}{}", &src[..cut], junk, &src[cut..]);
+        prop_fns::scene_script(mutated.as_bytes());
+    }
+}
+
+/// Inputs found by fuzzing or by hand that once broke a property stay here.
+#[test]
+fn regressions() {
+    let cases: &[&[u8]] = &[
+        b"",
+        b"\x00\x00\x00\x00\x00\x00\x00\x00",
+        &[0xff; 64],
+        b"let a = sphere(1); for i in 0..30 { a = a | a; } a",
+        b"fn f(x) { f(x + 1) } f(0)",
+        b"loop { }",
+        b"scene(sphere(1)).march(#{ max_steps: 0 })",
+    ];
+    for c in cases {
+        prop_fns::eval_finite(c);
+        prop_fns::no_overestimate(c);
+        prop_fns::simd_matches_scalar(c);
+        prop_fns::scene_script(c);
+        prop_fns::march_packet(c);
+    }
+}
