@@ -49,6 +49,15 @@ fn regressions() {
         b"fn f(x) { f(x + 1) } f(0)",
         b"loop { }",
         b"scene(sphere(1)).march(#{ max_steps: 0 })",
+        // no_overestimate, found in its first minutes: a repetition of an intersection (a bound,
+        // not a distance) jumps at cell walls; it now declares an infinite Lipschitz constant.
+        &[
+            102, 102, 102, 247, 247, 247, 102, 102, 102, 102, 102, 102, 102, 102, 4, 0, 87, 58, 0, 41, 114, 114, 114,
+            114, 0, 0, 37, 37, 192, 4, 81, 30, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+            255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 0, 102, 102, 102,
+            102, 110, 102, 102, 102, 102, 102, 102, 102, 102, 102, 102, 102, 46, 5, 148, 1, 0, 0, 0, 149, 149, 149,
+            149, 149, 149, 149, 149, 149, 122, 255, 254,
+        ],
     ];
     for c in cases {
         prop_fns::eval_finite(c);

@@ -57,6 +57,9 @@ pub fn no_overestimate(data: &[u8]) {
                 let fq = eval(q);
                 assert!(fq > -TOL * (1.0 + d), "overestimate: f({p:?}) = {d}, f({q:?}) = {fq}, tree {tree:?}");
             }
+            if !l.is_finite() {
+                continue;
+            }
             let q = p + dir * float(&mut u, 0.0, 2.0).unwrap_or(0.5);
             let (fq, dist) = (eval(q), (q - p).length());
             assert!(

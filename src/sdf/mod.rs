@@ -173,7 +173,17 @@ impl Sdf {
     }
     /// The Lipschitz constant this node guarantees for its output, given its children's. Every
     /// correction in octomarch keeps this at most 1, which is what makes sphere tracing safe.
+    ///
+    /// One exception is reported as infinite: a repetition of a shape whose function is only a
+    /// bound. It still never overestimates (the nearest copy is always among those evaluated),
+    /// but which copies are evaluated changes at cell walls, and a bound's far copies can dip
+    /// below the near ones, so the function may jump there. Found by the `no_overestimate` fuzzer.
     pub fn lipschitz(&self) -> f64 {
+        if let Node::Repeat { child, .. } = self.node()
+            && !child.is_exact()
+        {
+            return f64::INFINITY;
+        }
         self.children().iter().map(|c| c.lipschitz()).fold(1.0, f64::max)
     }
     /// Conservative axis-aligned bounds of the shape's interior (may be infinite).
