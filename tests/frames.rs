@@ -66,3 +66,19 @@ fn article_pictures_have_the_right_geometry() {
     }
     assert!((sx / n - 320.0).abs() < 20.0, "part6 centroid x = {}", sx / n);
 }
+
+/// An animated scene whose tree does not change (Part 4's lights move) is not recompiled, and the
+/// updated renderer draws exactly what a fresh one does.
+#[test]
+fn moving_lights_do_not_recompile() {
+    let (a, b) = (load_scene("part4", 0.0).unwrap(), load_scene("part4", 1.0).unwrap());
+    let opts = RenderOptions::new(160, 90);
+    let mut p = Prepared::<octomarch::f32x8>::new(&a);
+    assert!(!p.update(&b), "same tree: no recompile");
+    let (mut updated, mut fresh) = (Frame::new(160, 90), Frame::new(160, 90));
+    p.render_into(&opts, &mut updated);
+    Prepared::<octomarch::f32x8>::new(&b).render_into(&opts, &mut fresh);
+    assert_eq!(updated.rgba, fresh.rgba);
+    let c = load_scene("part5", 1.0).unwrap();
+    assert!(p.update(&c), "a different tree recompiles");
+}

@@ -65,6 +65,30 @@ impl<T: Real> Prepared<T> {
         }
     }
 
+    /// Takes `scene` with as little work as possible: when its tree, materials and march
+    /// settings are those compiled here (an animated scene whose lights or camera move), only
+    /// lighting, camera and background are replaced; otherwise everything is compiled again.
+    /// Returns whether it recompiled.
+    pub fn update(&mut self, scene: &Scene) -> bool {
+        let same = scene.march == self.scene.march
+            && scene.default_material == self.scene.default_material
+            && (std::sync::Arc::ptr_eq(scene.sdf.shared(), self.scene.sdf.shared())
+                || format!("{:?}", scene.sdf) == format!("{:?}", self.scene.sdf));
+        if !same {
+            *self = Prepared { bisect: self.bisect, ..Prepared::new(scene) };
+            return true;
+        }
+        let mut lighting = scene.lighting.clone();
+        for l in &mut lighting.lights {
+            l.pos -= self.origin;
+        }
+        self.lighting = lighting;
+        self.scene.camera = scene.camera;
+        self.scene.background = scene.background;
+        self.scene.lighting = scene.lighting.clone();
+        false
+    }
+
     /// Renders into `frame` (resized to the options' size) on the current rayon pool.
     pub fn render_into(&self, opts: &RenderOptions, frame: &mut Frame) {
         let (w, h) = (opts.width as usize, opts.height as usize);

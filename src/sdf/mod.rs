@@ -111,6 +111,10 @@ impl Sdf {
         s.depth = depth + 1;
         s
     }
+    /// The shared root, for cheap identity tests.
+    pub fn shared(&self) -> &Arc<Node> {
+        &self.node
+    }
     /// The root node.
     pub fn node(&self) -> &Node {
         &self.node

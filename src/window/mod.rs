@@ -224,8 +224,12 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
             }
         }
         if rebuild {
-            simd = Prepared::new(&scene);
-            scalar = None;
+            // Moving lights or camera only: keep the compiled tree (and the scalar one).
+            if simd.update(&scene) {
+                scalar = None;
+            } else if let Some(p) = scalar.as_mut() {
+                p.update(&scene);
+            }
             dirty = true;
         }
         let (nw, nh) = window.get_size();
