@@ -58,6 +58,9 @@ fn regressions() {
             102, 110, 102, 102, 102, 102, 102, 102, 102, 102, 102, 102, 102, 46, 5, 148, 1, 0, 0, 0, 149, 149, 149,
             149, 149, 149, 149, 149, 149, 122, 255, 254,
         ],
+        // scene_script: Rhai quoted a raw newline in its message ("Unexpected '\n'"); control
+        // characters in error messages are escaped now.
+        &[35, 35, 10, 246],
     ];
     for c in cases {
         prop_fns::eval_finite(c);

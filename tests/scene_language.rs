@@ -141,6 +141,7 @@ fn bad_scripts_give_located_one_line_errors() {
         ("let a = sphere(1); for i in 0..30 { a = a | a; } a", "scene too large"),
         ("cube(1).repeat(1, 0, 0)", "repeat: period.x must be"),
         ("box(1, 2)", "bad.rhai:1:1:"),
+        ("##\n\u{f6}", "bad.rhai:1:1: Unexpected '\\n'"),
     ] {
         let e = err(src);
         assert!(e.contains(want), "{src:?}: got {e:?}, wanted {want:?}");

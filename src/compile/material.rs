@@ -4,7 +4,7 @@
 use crate::lanes::{Real, V3};
 use crate::sdf::{Blend, Material, Node, Sdf, smooth_max, smooth_min};
 
-use super::distance::node as compile;
+use super::distance::node;
 
 /// Distance and material id (as a float lane, exact for small integers) at a point.
 pub type MaterialEval<T> = Box<dyn Fn(&V3<T>) -> (T, T) + Send + Sync>;
@@ -44,7 +44,7 @@ fn build<T: Real>(s: &Sdf, current: usize, table: &mut MaterialTable) -> Materia
         }
         // Leaves and nodes whose surface is one child's surface carry one id.
         Node::Primitive(_) => {
-            let f = compile::<T>(s);
+            let f = node::<T>(s);
             Box::new(move |p| (f(p), id))
         }
         Node::Union(c) | Node::Intersect(c) => {
@@ -89,7 +89,7 @@ fn build<T: Real>(s: &Sdf, current: usize, table: &mut MaterialTable) -> Materia
 
 /// Nodes with one child: the id comes from the child's lookup at the point the node maps `p` to.
 fn wrapped<T: Real>(s: &Sdf, current: usize, table: &mut MaterialTable) -> MaterialEval<T> {
-    let dist = compile::<T>(s);
+    let dist = node::<T>(s);
     let child = s.children()[0].clone();
     let inner = build::<T>(&child, current, table);
     let map = super::distance::point_map::<T>(s);
