@@ -70,6 +70,8 @@ pub trait Real:
     fn any(m: Self::Mask) -> bool;
     /// Whether mask lane `i` is set.
     fn mask_lane(m: Self::Mask, i: usize) -> bool;
+    /// The mask as bits, lane `i` in bit `i`.
+    fn bitmask(m: Self::Mask) -> u32;
     /// A mask with every lane set to `v`.
     fn mask_splat(v: bool) -> Self::Mask;
 
@@ -202,6 +204,10 @@ macro_rules! scalar_real {
             fn mask_splat(v: bool) -> bool {
                 v
             }
+            #[inline]
+            fn bitmask(m: bool) -> u32 {
+                m as u32
+            }
         }
     };
 }
@@ -288,6 +294,10 @@ impl Real for f32x8 {
     #[inline]
     fn mask_lane(m: Self, i: usize) -> bool {
         m.to_bitmask() & (1 << i) != 0
+    }
+    #[inline]
+    fn bitmask(m: Self) -> u32 {
+        m.to_bitmask()
     }
     #[inline]
     fn mask_splat(v: bool) -> Self {

@@ -7,7 +7,7 @@ use crate::lanes::{Real, V3};
 use crate::sdf::{PruneBox, Sdf, box_distance, prune_box};
 
 /// Below this many boxed children a flat loop is cheaper than the hierarchy.
-const MIN_CHILDREN: usize = 6;
+const MIN_CHILDREN: usize = 12;
 /// Children per leaf.
 const LEAF: usize = 3;
 

@@ -99,38 +99,39 @@ pub(crate) fn render_band<T: Real>(
                         colour = V3::select(hit, shaded, colour);
                     }
                 }
-                for i in 0..T::LANES {
-                    if !inside(i) {
-                        continue;
+                // Everything per lane is computed packet-wide first; the loop only stores.
+                let (hit_bits, exhausted_bits) = (T::bitmask(hit), T::bitmask(res.exhausted));
+                let shown = match view {
+                    View::Color => colour,
+                    View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * T::splat(0.5), colour),
+                    View::Depth => {
+                        let g = T::one() - res.t * T::splat(1.0 / march_s.max_dist);
+                        V3::select(hit, V3::new(g, g, g), colour)
                     }
-                    let (x, y) = (px + i % pw, py + i / pw);
-                    let idx = y * width + x;
-                    let is_hit = T::mask_lane(hit, i);
+                    View::Steps => colour,
+                };
+                let nan_bits = T::bitmask(shown.x.is_nan() | shown.y.is_nan() | shown.z.is_nan());
+                let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + T::splat(0.5)).floor();
+                let (r8, g8, b8) = (byte(shown.x), byte(shown.y), byte(shown.z));
+                for i in (0..T::LANES).filter(|&i| inside(i)) {
+                    let idx = (py + i / pw) * width + px + i % pw;
+                    let is_hit = hit_bits >> i & 1 == 1;
                     let s = res.steps.lane(i);
                     stats.rays += 1;
                     stats.steps += s as u64;
                     stats.hits += is_hit as u64;
-                    stats.exhausted += T::mask_lane(res.exhausted, i) as u64;
+                    stats.exhausted += (exhausted_bits >> i & 1) as u64;
                     depth[idx] = if is_hit { res.t.lane(i) as f32 } else { f32::INFINITY };
                     steps_out[idx] = s.min(u16::MAX as f64) as u16;
-                    let rgb = match view {
-                        View::Color => colour.lane(i).to_array(),
-                        View::Normals if is_hit => ((nrm.lane(i) + DVec3::ONE) * 0.5).to_array(),
-                        View::Depth if is_hit => [1.0 - res.t.lane(i) / march_s.max_dist; 3],
-                        View::Steps => heat(s / march_s.max_steps as f64),
-                        _ => scene.background.to_array(),
-                    };
-                    let rgb = if rgb.iter().any(|v| v.is_nan()) {
+                    let px_rgb = if view == View::Steps {
+                        heat(s / march_s.max_steps as f64).map(to_byte)
+                    } else if nan_bits >> i & 1 == 1 {
                         stats.nan_pixels += 1;
-                        scene.background.to_array()
+                        bg
                     } else {
-                        rgb
+                        [r8.lane(i) as u8, g8.lane(i) as u8, b8.lane(i) as u8]
                     };
-                    let o = idx * 4;
-                    rgba[o] = to_byte(rgb[0]);
-                    rgba[o + 1] = to_byte(rgb[1]);
-                    rgba[o + 2] = to_byte(rgb[2]);
-                    rgba[o + 3] = 255;
+                    rgba[idx * 4..idx * 4 + 4].copy_from_slice(&[px_rgb[0], px_rgb[1], px_rgb[2], 255]);
                 }
             }
         }
