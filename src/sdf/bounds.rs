@@ -85,32 +85,6 @@ impl Aabb {
         }
         (t0, t1)
     }
-
-    /// Entry and exit distances of the ray `o + t·d` (t ≥ 0), or `None` if it misses.
-    pub fn ray_interval(&self, o: DVec3, d: DVec3) -> Option<(f64, f64)> {
-        let mut t0: f64 = 0.0;
-        let mut t1: f64 = f64::INFINITY;
-        for a in 0..3 {
-            let (lo, hi) = (self.min[a], self.max[a]);
-            if d[a] == 0.0 {
-                if o[a] < lo || o[a] > hi {
-                    return None;
-                }
-                continue;
-            }
-            let inv = 1.0 / d[a];
-            let (mut ta, mut tb) = ((lo - o[a]) * inv, (hi - o[a]) * inv);
-            if ta > tb {
-                std::mem::swap(&mut ta, &mut tb);
-            }
-            if ta.is_nan() || tb.is_nan() {
-                continue;
-            }
-            t0 = t0.max(ta);
-            t1 = t1.min(tb);
-        }
-        (t0 <= t1).then_some((t0, t1))
-    }
 }
 
 fn radial(b: &Aabb, a: usize, c: usize) -> f64 {
