@@ -33,6 +33,10 @@ pub struct MarchParams<T> {
     pub refine: bool,
     /// Bisection iterations on the sign change after a hit (the reference's; 0 = none).
     pub bisect: u32,
+    /// Hand the packet's last lanes back once no more than this many are still marching (0 =
+    /// never): eight-wide steps for one or two lanes waste the rest, and the renderer finishes
+    /// such lanes one at a time instead. They come back in [`MarchResult::pending`].
+    pub handoff: u32,
 }
 
 impl<T: Real> MarchParams<T> {
@@ -49,6 +53,7 @@ impl<T: Real> MarchParams<T> {
             step_cap: s.step_cap,
             refine: s.refine,
             bisect: 0,
+            handoff: 0,
         }
     }
     /// The hit threshold at distance `t`.
@@ -71,6 +76,9 @@ pub struct MarchResult<T: Real> {
     pub exhausted: T::Mask,
     /// SDF evaluations of the whole packet (each evaluates `T::LANES` points).
     pub evals: u32,
+    /// Lanes handed back still marching (see [`MarchParams::handoff`]); their `t` is the last
+    /// point known safe, their `steps` the steps taken so far.
+    pub pending: T::Mask,
 }
 
 /// Marches rays `origin + t·dir` for `t` in `[t0, t1)`, lanes in `active` only.
@@ -133,6 +141,14 @@ pub fn march<T: Real>(
         prev_step = T::select(ok, step, prev_step);
         t = T::select(ok, t + step, t);
         active = active & !(ok & t.ge(t1));
+        if m.handoff > 0 && evals >= 4 && T::bitmask(active).count_ones() <= m.handoff && T::any(active) {
+            // Back to the last safe point (after an over-relaxed step it may lie beyond it).
+            t = T::select(active & prev_step.gt(zero), t - prev_step + prev_d, t);
+            if (m.refine || m.bisect > 0) && T::any(hit) {
+                evals += refine_hits(f, origin, dir, &mut t, hit, m);
+            }
+            return MarchResult { t, hit, steps, exhausted: T::mask_splat(false), evals, pending: active };
+        }
     }
     let exhausted = active;
     if best && T::any(exhausted) {
@@ -143,7 +159,7 @@ pub fn march<T: Real>(
     if (m.refine || m.bisect > 0) && T::any(hit) {
         evals += refine_hits(f, origin, dir, &mut t, hit, m);
     }
-    MarchResult { t, hit, steps, exhausted, evals }
+    MarchResult { t, hit, steps, exhausted, evals, pending: T::mask_splat(false) }
 }
 
 /// Moves hit points onto the surface: one more sphere step, then (reference) bisection between the

@@ -4,7 +4,7 @@ use super::frame::{heat, to_byte};
 use super::{Prepared, Stats, View};
 use crate::camera::RayGen;
 use crate::lanes::{Real, V3};
-use crate::march::{CONE_TILE, CONES, MarchParams, cone_starts, march};
+use crate::march::{CONE_TILE, CONES, MarchParams, MarchResult, cone_starts, march};
 use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
 use glam::DVec3;
 
@@ -42,6 +42,8 @@ pub(crate) fn render_band<T: Real>(
     let (min_dist, max_dist) = (T::splat(march_s.min_dist), T::splat(march_s.max_dist));
     let bg = scene.background.to_array().map(to_byte);
     let tile_w = CONES / 2 * CONE_TILE;
+    let mut single_params = MarchParams::<f32>::new(march_s, rays.pixel_angle);
+    single_params.bisect = params.bisect;
     for tx in (0..width).step_by(tile_w) {
         let cones = if march_s.cone {
             let (starts, evals) =
@@ -81,7 +83,10 @@ pub(crate) fn render_band<T: Real>(
                     }
                     continue;
                 }
-                let res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
+                let mut res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
+                if T::any(res.pending) {
+                    finish_lanes(p, &mut res, origin_f64, &dir, lt1, &single_params, &mut stats);
+                }
                 stats.sdf_evals += res.evals as u64 * T::LANES as u64;
                 stats.lane_slots += res.evals as u64 * T::LANES as u64;
                 let hit = res.hit;
@@ -137,6 +142,44 @@ pub(crate) fn render_band<T: Real>(
         }
     }
     stats
+}
+
+/// Finishes the lanes a packet handed back, one f32 lane at a time with the same settings and
+/// the steps they have left, and merges the outcome into the packet's result.
+fn finish_lanes<T: Real>(
+    p: &Prepared<T>,
+    res: &mut MarchResult<T>,
+    origin: DVec3,
+    dir: &V3<T>,
+    t1: T,
+    params: &MarchParams<f32>,
+    stats: &mut Stats,
+) {
+    let Some(single) = &p.single else { return };
+    let mut t: [f64; 8] = std::array::from_fn(|i| if i < T::LANES { res.t.lane(i) } else { 0.0 });
+    let mut steps: [f64; 8] = std::array::from_fn(|i| if i < T::LANES { res.steps.lane(i) } else { 0.0 });
+    let (mut hit, mut exhausted) = (T::bitmask(res.hit), T::bitmask(res.exhausted));
+    let pending = T::bitmask(res.pending);
+    let o = V3::<f32>::splat(origin);
+    for i in (0..T::LANES).filter(|&i| pending >> i & 1 == 1) {
+        let d = dir.lane(i);
+        let mut m = *params;
+        m.max_steps = m.max_steps.saturating_sub(steps[i] as u32).max(1);
+        let r =
+            march(single, &o, &V3::new(d.x as f32, d.y as f32, d.z as f32), t[i] as f32, t1.lane(i) as f32, true, &m);
+        stats.sdf_evals += r.evals as u64;
+        stats.lane_slots += r.evals as u64;
+        t[i] = r.t as f64;
+        steps[i] += r.steps as f64;
+        hit |= (r.hit as u32) << i;
+        exhausted |= (r.exhausted as u32) << i;
+    }
+    let mask = |bits: u32| T::from_lanes(|i| (bits >> i & 1) as f64).gt(T::splat(0.5));
+    res.t = T::from_lanes(|i| t[i]);
+    res.steps = T::from_lanes(|i| steps[i]);
+    res.hit = mask(hit);
+    res.exhausted = mask(exhausted);
+    res.pending = mask(0);
 }
 
 /// Shades the hit lanes of a packet: material lookup, then each material present in the packet.

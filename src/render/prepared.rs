@@ -35,6 +35,8 @@ pub struct Prepared<T: Real> {
     pub lighting: Lighting,
     /// Bisection iterations on each hit (the reference renderer's; 0 otherwise).
     pub bisect: u32,
+    /// The same tree for one f32 lane, for packets that hand their last lanes back (SIMD only).
+    pub single: Option<Eval<f32>>,
 }
 
 impl<T: Real> Prepared<T> {
@@ -62,6 +64,7 @@ impl<T: Real> Prepared<T> {
             origin,
             lighting,
             bisect: 0,
+            single: (T::LANES > 1).then(|| compile::<f32>(&tree)),
         }
     }
 
@@ -96,6 +99,8 @@ impl<T: Real> Prepared<T> {
         let rays = self.scene.camera.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
+        // A packet with one lane left hands it back: one f32 step costs less than an eight-wide one.
+        params.handoff = if self.single.is_some() { 1 } else { 0 };
         let stats = frame
             .rgba
             .par_chunks_mut(w * 4 * BAND_ROWS)
