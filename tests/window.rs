@@ -5,9 +5,9 @@
 mod common;
 
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// An X server for the test: the ambient `DISPLAY`, or an `Xvfb` started for it.
 struct Display {
@@ -18,7 +18,8 @@ struct Display {
 impl Drop for Display {
     fn drop(&mut self) {
         if let Some(s) = &mut self.server {
-            let _ = s.kill();
+            // SIGTERM lets Xvfb remove its lock and socket (SIGKILL would leave them stale).
+            let _ = Command::new("kill").arg(s.id().to_string()).status();
             let _ = s.wait();
         }
     }
@@ -30,26 +31,24 @@ fn display(test: &str) -> Option<Display> {
     {
         return Some(Display { name: d, server: None });
     }
-    let n = 90 + (std::process::id() % 500) + if test == "reload" { 500 } else { 0 };
-    let name = format!(":{n}");
-    let server = Command::new("Xvfb")
-        .args([name.as_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
-        .stdout(Stdio::null())
+    // -displayfd: Xvfb picks a free display itself and prints its number once it accepts clients.
+    let spawned = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn();
-    match server {
-        Ok(child) => {
-            // Wait for the server's socket.
-            let socket = format!("/tmp/.X11-unix/X{n}");
-            let start = Instant::now();
-            while !Path::new(&socket).exists() && start.elapsed() < Duration::from_secs(10) {
-                std::thread::sleep(Duration::from_millis(50));
-            }
-            Some(Display { name, server: Some(child) })
-        }
-        Err(_) => {
-            eprintln!("NOTICE: window test '{test}' skipped: no DISPLAY and no Xvfb (apt-get install xvfb)");
-            None
+    let Ok(mut child) = spawned else {
+        eprintln!("NOTICE: window test '{test}' skipped: no DISPLAY and no Xvfb (apt-get install xvfb)");
+        return None;
+    };
+    let mut line = String::new();
+    let read = child.stdout.take().map(|out| BufReader::new(out).read_line(&mut line));
+    match (read, line.trim().parse::<u32>()) {
+        (Some(Ok(_)), Ok(n)) => Some(Display { name: format!(":{n}"), server: Some(child) }),
+        _ => {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("Xvfb is installed but did not start (window test '{test}')");
         }
     }
 }
