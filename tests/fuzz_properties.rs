@@ -61,6 +61,12 @@ fn regressions() {
         // scene_script: Rhai quoted a raw newline in its message ("Unexpected '\n'"); control
         // characters in error messages are escaped now.
         &[35, 35, 10, 246],
+        // march_packet, after the lane hand-off went in: a lane handed back with no steps left took
+        // one more than the cap; packets now hand off only while steps remain.
+        &[
+            24, 96, 8, 24, 96, 116, 116, 116, 116, 39, 116, 241, 116, 116, 116, 116, 116, 116, 14, 14, 42, 42, 37, 0,
+            0, 0, 0, 8, 0, 0, 0, 0, 0, 0, 0, 0, 35, 40, 0, 0, 255, 0, 0,
+        ],
     ];
     for c in cases {
         prop_fns::eval_finite(c);

@@ -141,7 +141,13 @@ pub fn march<T: Real>(
         prev_step = T::select(ok, step, prev_step);
         t = T::select(ok, t + step, t);
         active = active & !(ok & t.ge(t1));
-        if m.handoff > 0 && evals >= 4 && T::bitmask(active).count_ones() <= m.handoff && T::any(active) {
+        // Only while steps remain: a lane has taken at most `evals` steps, so it can go on.
+        if m.handoff > 0
+            && evals >= 4
+            && evals < m.max_steps
+            && T::bitmask(active).count_ones() <= m.handoff
+            && T::any(active)
+        {
             // Back to the last safe point (after an over-relaxed step it may lie beyond it).
             t = T::select(active & prev_step.gt(zero), t - prev_step + prev_d, t);
             if (m.refine || m.bisect > 0) && T::any(hit) {
