@@ -27,6 +27,8 @@ pub trait Real:
 {
     /// The result of a comparison: `bool` for scalars, an all-ones/all-zeros lane mask for packets.
     type Mask: Copy + Debug + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask> + Not<Output = Self::Mask>;
+    /// One lane's value: what arrays of per-ray data hold (`f32`, or `f64` for the reference).
+    type Elem: Copy + Debug + Default + Send + Sync + Into<f64> + From<f32>;
     /// Number of lanes.
     const LANES: usize;
     /// Machine epsilon of one lane (the spacing of numbers near 1).
@@ -38,6 +40,12 @@ pub trait Real:
     fn lane(self, i: usize) -> f64;
     /// Builds a value from per-lane f64 values.
     fn from_lanes(f: impl FnMut(usize) -> f64) -> Self;
+    /// The lanes as f32, in one go (slots past `LANES` are zero): how results leave a packet.
+    fn to_f32_lanes(self) -> [f32; 8];
+    /// Reads `LANES` consecutive lane values (a vector load for a packet).
+    fn read_lanes(src: &[Self::Elem]) -> Self;
+    /// Writes the `LANES` lane values to the front of `out` (a vector store for a packet).
+    fn write_lanes(self, out: &mut [Self::Elem]);
     /// Square root.
     fn sqrt(self) -> Self;
     /// Absolute value.
@@ -122,6 +130,7 @@ macro_rules! scalar_real {
     ($t:ty) => {
         impl Real for $t {
             type Mask = bool;
+            type Elem = $t;
             const LANES: usize = 1;
             const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline]
@@ -135,6 +144,18 @@ macro_rules! scalar_real {
             #[inline]
             fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
                 f(0) as $t
+            }
+            #[inline]
+            fn to_f32_lanes(self) -> [f32; 8] {
+                [self as f32, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+            }
+            #[inline]
+            fn read_lanes(src: &[$t]) -> Self {
+                src[0]
+            }
+            #[inline]
+            fn write_lanes(self, out: &mut [$t]) {
+                out[0] = self;
             }
             #[inline]
             fn sqrt(self) -> Self {
@@ -217,6 +238,7 @@ scalar_real!(f64);
 
 impl Real for f32x8 {
     type Mask = f32x8;
+    type Elem = f32;
     const LANES: usize = 8;
     const EPSILON: f64 = f32::EPSILON as f64;
     #[inline]
@@ -230,6 +252,20 @@ impl Real for f32x8 {
     #[inline]
     fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
         f32x8::new(std::array::from_fn(|i| f(i) as f32))
+    }
+    #[inline]
+    fn to_f32_lanes(self) -> [f32; 8] {
+        self.to_array()
+    }
+    #[inline]
+    fn read_lanes(src: &[f32]) -> Self {
+        let mut a = [0.0; 8];
+        a.copy_from_slice(&src[..8]);
+        f32x8::new(a)
+    }
+    #[inline]
+    fn write_lanes(self, out: &mut [f32]) {
+        out[..8].copy_from_slice(&self.to_array());
     }
     #[inline]
     fn sqrt(self) -> Self {

@@ -82,3 +82,29 @@ fn moving_lights_do_not_recompile() {
     let c = load_scene("part5", 1.0).unwrap();
     assert!(p.update(&c), "a different tree recompiles");
 }
+
+/// The two ways of marching a tile — packet by packet, and the ray stream that refills lanes as
+/// rays stop — give the same picture on every built-in scene, at a size whose last band, tile and
+/// packets are partial: a ray's arithmetic does not depend on the lane or neighbours it had.
+#[test]
+fn ray_stream_matches_packet_marching() {
+    let (w, h) = (173, 61);
+    let opts = RenderOptions::new(w, h);
+    for &(name, _, _) in octomarch::scene::BUILTIN_SCENES {
+        let scene = load_scene(name, 1.3).expect("built-in scene loads");
+        let mut p = Prepared::<octomarch::f32x8>::new(&scene);
+        let (mut streamed, mut packets) = (Frame::new(w, h), Frame::new(w, h));
+        p.stream = true;
+        p.render_into(&opts, &mut streamed);
+        p.stream = false;
+        p.render_into(&opts, &mut packets);
+        let (mismatch, db) = (hit_mismatch(&packets, &streamed), psnr(&packets.rgba, &streamed.rgba));
+        eprintln!("{name}: stream vs packets: hit mismatch {:.4} %, PSNR {db:.1} dB", mismatch * 100.0);
+        assert_eq!(streamed.stats.rays, packets.stats.rays, "{name}: rays");
+        // The rays handed to the f32 closure at the end of a march differ between the two (which
+        // rays, and from which safe point), and f32 and `wide` round sin/exp differently, so a
+        // pixel may differ in its last bits; measured here: hit masks equal, PSNR ≥ 79 dB.
+        assert!(mismatch <= 0.0005 && db >= 60.0, "{name}: {:.3} % mismatch, {db:.1} dB", mismatch * 100.0);
+        assert!(streamed.stats.lane_slots <= packets.stats.lane_slots, "{name}: the stream fills more lanes");
+    }
+}

@@ -7,7 +7,7 @@ use crate::Camera;
 use crate::compile::compile;
 use crate::lanes::{Real, V3, Vec3x8, f32x8};
 use crate::march::{EpsilonMode, NormalMode, StepCap};
-use crate::render::{Backend, RenderOptions, View, render};
+use crate::render::{Backend, Frame, Prepared, RenderOptions, View, render};
 use crate::scene::{Scene, ScriptLimits, run_script};
 use crate::sdf::simplify;
 use arbitrary::Unstructured;
@@ -151,10 +151,19 @@ pub fn march_packet(data: &[u8]) {
     scene.lighting.ao = u.arbitrary::<bool>().unwrap_or(false).then_some(1.0);
     assert!(m.validate().is_ok());
     let max_steps = m.max_steps;
-    for backend in [Backend::Simd, Backend::Scalar] {
-        let frame = render(&scene, &RenderOptions { width: 12, height: 6, backend, view: View::Color });
-        assert_eq!(frame.stats.nan_pixels, 0, "NaN colour ({backend})");
-        assert!(frame.steps.iter().all(|&s| s as u32 <= max_steps), "steps beyond the cap");
-        assert!(frame.depth.iter().all(|d| !d.is_nan()), "NaN depth");
+    let check = |frame: &Frame, how: &str| {
+        assert_eq!(frame.stats.nan_pixels, 0, "NaN colour ({how})");
+        assert!(frame.steps.iter().all(|&s| s as u32 <= max_steps), "steps beyond the cap ({how})");
+        assert!(frame.depth.iter().all(|d| !d.is_nan()), "NaN depth ({how})");
+    };
+    let opts = RenderOptions { width: 12, height: 6, backend: Backend::Scalar, view: View::Color };
+    check(&render(&scene, &opts), "scalar");
+    // Both ways of marching a SIMD tile, whichever the tree's size would pick.
+    let mut simd = Prepared::<f32x8>::new(&scene);
+    for stream in [false, true] {
+        simd.stream = stream;
+        let mut frame = Frame::new(12, 6);
+        simd.render_into(&opts, &mut frame);
+        check(&frame, if stream { "simd stream" } else { "simd packets" });
     }
 }

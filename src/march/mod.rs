@@ -4,9 +4,14 @@
 
 mod cone;
 mod settings;
+mod state;
+mod stream;
 
 pub use cone::{CONE_TILE, CONES, cone_starts};
 pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingsError, StepCap};
+pub use stream::{BATCH, RayBatch, StreamStats, march_stream};
+
+use state::LaneState;
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
@@ -81,13 +86,20 @@ pub struct MarchResult<T: Real> {
     pub pending: T::Mask,
 }
 
-/// Marches rays `origin + t·dir` for `t` in `[t0, t1)`, lanes in `active` only.
+impl<T: Real> MarchResult<T> {
+    /// The result for a packet with no lane to march: every ray stays at `t0`, no steps.
+    #[inline]
+    pub fn nothing(t0: T) -> Self {
+        let none = T::mask_splat(false);
+        MarchResult { t: t0, hit: none, steps: T::zero(), exhausted: none, evals: 0, pending: none }
+    }
+}
+
+/// Marches rays `origin + t·dir` for `t` in `[t0, t1)`, lanes in `active` only, all lanes of
+/// the packet together until the last one stops (see [`LaneState::step`] for one step).
 ///
-/// Per lane, every step: evaluate d; a hit if `d < ε(t)`; otherwise advance by `ω·d`; a miss once
-/// `t ≥ t1`. With ω > 1 (Enhanced Sphere Tracing, Keinert et al. 2014) a step that overshot — the
-/// unbounding spheres of two consecutive points no longer overlap — is undone back to the last safe
-/// point and that lane continues with ω = 1. At the cap, [`StepCap::Best`] keeps the point of
-/// smallest `d/t` seen if it lies within a pixel's footprint of the surface.
+/// At the cap, [`StepCap::Best`] keeps the point of smallest `d/t` seen if it lies within a
+/// pixel's footprint of the surface.
 #[inline]
 pub fn march<T: Real>(
     f: &Eval<T>,
@@ -98,80 +110,48 @@ pub fn march<T: Real>(
     active: T::Mask,
     m: &MarchParams<T>,
 ) -> MarchResult<T> {
-    let (zero, one) = (T::zero(), T::one());
-    let mut t = t0;
-    let mut active = active & t0.lt(t1);
-    let mut hit = T::mask_splat(false);
-    let mut steps = zero;
+    let mut s = LaneState::new(t0, t1, active, m);
     let mut evals = 0u32;
-    let relax = m.omega > 1.0;
-    let best = m.step_cap == StepCap::Best;
-    let mut w = T::splat(m.omega);
-    let mut prev_d = zero;
-    let mut prev_step = zero;
-    let (mut best_err, mut best_t) = (T::splat(f64::INFINITY), t0);
     for _ in 0..m.max_steps {
-        if !T::any(active) {
+        if !T::any(s.active) {
             break;
         }
-        let d = f(&(*origin + *dir * t));
+        s.step(f(&(*origin + *dir * s.t)), m);
         evals += 1;
-        steps = steps + T::select(active, one, zero);
-        let mut ok = active;
-        if relax {
-            let fail = active & (d.abs() + prev_d.abs()).lt(prev_step);
-            // Back to the last point known safe; the next step evaluates there.
-            t = T::select(fail, t - prev_step + prev_d, t);
-            w = T::select(fail, one, w);
-            prev_step = T::select(fail, zero, prev_step);
-            ok = active & !fail;
-        }
-        if best {
-            let err = d / t.max(T::splat(1e-30));
-            let better = ok & err.lt(best_err);
-            best_err = T::select(better, err, best_err);
-            best_t = T::select(better, t, best_t);
-        }
-        let h = ok & d.lt(m.epsilon(t));
-        hit = hit | h;
-        active = active & !h;
-        ok = ok & !h;
-        let step = w * d;
-        prev_d = T::select(ok, d, prev_d);
-        prev_step = T::select(ok, step, prev_step);
-        t = T::select(ok, t + step, t);
-        active = active & !(ok & t.ge(t1));
         // Only while steps remain: a lane has taken at most `evals` steps, so it can go on.
         if m.handoff > 0
             && evals >= 4
             && evals < m.max_steps
-            && T::bitmask(active).count_ones() <= m.handoff
-            && T::any(active)
+            && T::bitmask(s.active).count_ones() <= m.handoff
+            && T::any(s.active)
         {
-            // Back to the last safe point (after an over-relaxed step it may lie beyond it).
-            t = T::select(active & prev_step.gt(zero), t - prev_step + prev_d, t);
-            if (m.refine || m.bisect > 0) && T::any(hit) {
-                evals += refine_hits(f, origin, dir, &mut t, hit, m);
+            let mut t = s.safe_t();
+            if (m.refine || m.bisect > 0) && T::any(s.hit) {
+                evals += refine_hits(f, origin, dir, &mut t, s.hit, m);
             }
-            return MarchResult { t, hit, steps, exhausted: T::mask_splat(false), evals, pending: active };
+            let (hit, steps, pending) = (s.hit, s.steps, s.active);
+            return MarchResult { t, hit, steps, exhausted: T::mask_splat(false), evals, pending };
         }
     }
-    let exhausted = active;
-    if best && T::any(exhausted) {
-        let near = exhausted & best_err.lt(m.pixel_angle);
-        t = T::select(near, best_t, t);
-        hit = hit | near;
+    s.retire_capped(s.active, m);
+    let mut t = s.t;
+    if (m.refine || m.bisect > 0) && T::any(s.hit) {
+        evals += refine_hits(f, origin, dir, &mut t, s.hit, m);
     }
-    if (m.refine || m.bisect > 0) && T::any(hit) {
-        evals += refine_hits(f, origin, dir, &mut t, hit, m);
-    }
-    MarchResult { t, hit, steps, exhausted, evals, pending: T::mask_splat(false) }
+    MarchResult { t, hit: s.hit, steps: s.steps, exhausted: s.exhausted, evals, pending: T::mask_splat(false) }
 }
 
 /// Moves hit points onto the surface: one more sphere step, then (reference) bisection between the
 /// hit point and a point just beyond it where the sign has changed.
 #[inline]
-fn refine_hits<T: Real>(f: &Eval<T>, origin: &V3<T>, dir: &V3<T>, t: &mut T, hit: T::Mask, m: &MarchParams<T>) -> u32 {
+pub(crate) fn refine_hits<T: Real>(
+    f: &Eval<T>,
+    origin: &V3<T>,
+    dir: &V3<T>,
+    t: &mut T,
+    hit: T::Mask,
+    m: &MarchParams<T>,
+) -> u32 {
     let mut evals = 0;
     let d = f(&(*origin + *dir * *t));
     evals += 1;

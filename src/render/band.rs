@@ -1,147 +1,244 @@
-//! One band of rows: packets generated, clipped to the scene bounds, marched, shaded, written.
+//! One band of rows, tile by tile: the cone pre-pass, then the tile's packets generated and
+//! clipped to the scene bounds, marched — each packet on its own, or the whole tile as one ray
+//! stream ([`Prepared::stream`]) — and handed to [`packet`](super::packet) for shading.
 
-use super::frame::{heat, to_byte};
+use super::packet::{Marched, PacketCtx, shade_packet};
 use super::{Prepared, Stats, View};
 use crate::camera::RayGen;
 use crate::lanes::{Real, V3};
-use crate::march::{CONE_TILE, CONES, MarchParams, MarchResult, cone_starts, march};
-use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
+use crate::march::{CONE_TILE, CONES, MarchParams, MarchResult, RayBatch, cone_starts, march, march_stream};
 use glam::DVec3;
 
 /// Packet footprint in pixels for a lane type: 4×2 for eight lanes, 1×1 for one.
-fn packet_shape<T: Real>() -> (usize, usize) {
+#[inline]
+pub(crate) fn packet_shape<T: Real>() -> (usize, usize) {
     match T::LANES {
         8 => (4, 2),
         n => (n, 1),
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Every lane of `T`, as bits.
+#[inline]
+pub(crate) fn all_lanes<T: Real>() -> u32 {
+    if T::LANES >= 32 { u32::MAX } else { (1 << T::LANES) - 1 }
+}
+
+/// One band's slices of the frame's buffers, and where the band lies.
+pub(crate) struct BandOut<'a> {
+    /// First row of the band in the frame.
+    pub y0: usize,
+    /// Rows in the band (the last band of a frame may be short).
+    pub rows: usize,
+    /// Frame width.
+    pub width: usize,
+    /// Colour, 4 bytes a pixel.
+    pub rgba: &'a mut [u8],
+    /// Depth (∞ where nothing was hit).
+    pub depth: &'a mut [f32],
+    /// Marching steps.
+    pub steps: &'a mut [u16],
+}
+
+impl BandOut<'_> {
+    /// The lanes of the packet at `corner` (column in the frame, row in the band) that lie
+    /// inside the image, as bits.
+    #[inline]
+    pub fn inside<T: Real>(&self, (px, py): (usize, usize)) -> u32 {
+        let (pw, ph) = packet_shape::<T>();
+        if px + pw <= self.width && py + ph <= self.rows {
+            return all_lanes::<T>();
+        }
+        (0..T::LANES).filter(|&i| px + i % pw < self.width && py + i / pw < self.rows).fold(0, |a, i| a | 1 << i)
+    }
+}
+
+/// Renders one band (see the module comment).
 pub(crate) fn render_band<T: Real>(
     p: &Prepared<T>,
     rays: &RayGen,
     params: &MarchParams<T>,
     view: View,
-    y0: usize,
-    rows: usize,
-    width: usize,
-    height: usize,
-    rgba: &mut [u8],
-    depth: &mut [f32],
-    steps_out: &mut [u16],
+    mut out: BandOut<'_>,
 ) -> Stats {
-    let (pw, ph) = packet_shape::<T>();
     let mut stats = Stats::default();
-    let scene = &p.scene;
-    let march_s = &scene.march;
+    let march_s = &p.scene.march;
     // Camera-relative: positions are offsets from the point the tree was compiled around.
-    let origin_f64 = rays.eye - p.origin;
-    let origin = V3::<T>::splat(origin_f64);
-    // Pixel offsets of the lanes within a packet, and the constants of the clip, made once.
-    let (lane_dx, lane_dy) = (T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64));
-    let (min_dist, max_dist) = (T::splat(march_s.min_dist), T::splat(march_s.max_dist));
-    let bg = scene.background.to_array().map(to_byte);
-    let tile_w = CONES / 2 * CONE_TILE;
+    let origin = rays.eye - p.origin;
+    let ctx = PacketCtx::new(p, V3::splat(origin), params, view);
     let mut single_params = MarchParams::<f32>::new(march_s, rays.pixel_angle);
     single_params.bisect = params.bisect;
-    for tx in (0..width).step_by(tile_w) {
+    let tile_w = CONES / 2 * CONE_TILE;
+    // On the stack, made once per band and only when streaming.
+    let mut batch: Option<RayBatch<T>> = None;
+    for tx in (0..out.width).step_by(tile_w) {
         let cones = if march_s.cone {
             let (starts, evals) =
-                cone_starts(&p.dist, rays, origin_f64, (tx, y0), (march_s.min_dist, march_s.max_dist));
+                cone_starts(&p.dist, rays, origin, (tx, out.y0), (march_s.min_dist, march_s.max_dist));
             stats.sdf_evals += evals as u64 * T::LANES as u64;
             starts
         } else {
             [march_s.min_dist; CONES]
         };
-        for py in (0..rows).step_by(ph) {
-            for px in (tx..(tx + tile_w).min(width)).step_by(pw) {
-                let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tx) / CONE_TILE]);
-                let inside = |i: usize| px + i % pw < width && py + i / pw < rows && y0 + py + i / pw < height;
-                let full = px + pw <= width && py + ph <= rows && y0 + py + ph <= height;
-                let dir = rays.packet_dirs::<T>((px as f64, (y0 + py) as f64), lane_dx, lane_dy);
-                // Clip each lane's ray to the scene bounds; lanes that miss the box never march.
-                let valid = if full {
-                    T::mask_splat(true)
-                } else {
-                    T::from_lanes(|i| if inside(i) { 1.0 } else { 0.0 }).gt(T::splat(0.5))
-                };
-                let (b0, b1) = if march_s.bounds {
-                    p.bounds.ray_interval_lanes(origin_f64, &dir)
-                } else {
-                    (T::zero(), T::splat(f64::INFINITY))
-                };
-                let (lt0, lt1) = (b0.max(min_dist).max(cone_start), b1.min(max_dist));
-                let active = valid & lt0.lt(lt1);
-                if !T::any(active) && view != View::Steps {
-                    // The whole packet misses the scene's bounds: background, nothing else to do.
-                    for i in (0..T::LANES).filter(|&i| inside(i)) {
-                        let idx = (py + i / pw) * width + px + i % pw;
-                        stats.rays += 1;
-                        depth[idx] = f32::INFINITY;
-                        steps_out[idx] = 0;
-                        rgba[idx * 4..idx * 4 + 4].copy_from_slice(&[bg[0], bg[1], bg[2], 255]);
-                    }
-                    continue;
-                }
-                let mut res = march(&p.dist, &origin, &dir, lt0, lt1, active, params);
-                if T::any(res.pending) {
-                    finish_lanes(p, &mut res, origin_f64, &dir, lt1, &single_params, &mut stats);
-                }
-                stats.sdf_evals += res.evals as u64 * T::LANES as u64;
-                stats.lane_slots += res.evals as u64 * T::LANES as u64;
-                let hit = res.hit;
-                let mut colour = V3::<T>::splat(scene.background);
-                let mut nrm = V3::<T>::splat(DVec3::ZERO);
-                if T::any(hit) {
-                    let pos = origin + dir * res.t;
-                    if p.needs_normals || view == View::Normals {
-                        let (n, e) = normal(&p.dist, pos, march_s.normal_epsilon, march_s.normals);
-                        nrm = n;
-                        stats.sdf_evals += e as u64 * T::LANES as u64;
-                    }
-                    if view == View::Color {
-                        let shaded = shade(p, pos, nrm, origin, hit, &mut stats);
-                        colour = V3::select(hit, shaded, colour);
-                    }
-                }
-                // Everything per lane is computed packet-wide first; the loop only stores.
-                let (hit_bits, exhausted_bits) = (T::bitmask(hit), T::bitmask(res.exhausted));
-                let shown = match view {
-                    View::Color => colour,
-                    View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * T::splat(0.5), colour),
-                    View::Depth => {
-                        let g = T::one() - res.t * T::splat(1.0 / march_s.max_dist);
-                        V3::select(hit, V3::new(g, g, g), colour)
-                    }
-                    View::Steps => colour,
-                };
-                let nan_bits = T::bitmask(shown.x.is_nan() | shown.y.is_nan() | shown.z.is_nan());
-                let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + T::splat(0.5)).floor();
-                let (r8, g8, b8) = (byte(shown.x), byte(shown.y), byte(shown.z));
-                for i in (0..T::LANES).filter(|&i| inside(i)) {
-                    let idx = (py + i / pw) * width + px + i % pw;
-                    let is_hit = hit_bits >> i & 1 == 1;
-                    let s = res.steps.lane(i);
-                    stats.rays += 1;
-                    stats.steps += s as u64;
-                    stats.hits += is_hit as u64;
-                    stats.exhausted += (exhausted_bits >> i & 1) as u64;
-                    depth[idx] = if is_hit { res.t.lane(i) as f32 } else { f32::INFINITY };
-                    steps_out[idx] = s.min(u16::MAX as f64) as u16;
-                    let px_rgb = if view == View::Steps {
-                        heat(s / march_s.max_steps as f64).map(to_byte)
-                    } else if nan_bits >> i & 1 == 1 {
-                        stats.nan_pixels += 1;
-                        bg
-                    } else {
-                        [r8.lane(i) as u8, g8.lane(i) as u8, b8.lane(i) as u8]
-                    };
-                    rgba[idx * 4..idx * 4 + 4].copy_from_slice(&[px_rgb[0], px_rgb[1], px_rgb[2], 255]);
-                }
-            }
+        let tile = Tile { x0: tx, x1: (tx + tile_w).min(out.width) };
+        if p.stream {
+            let batch = batch.get_or_insert_with(RayBatch::default);
+            stream_tile(p, rays, &ctx, &tile, &cones, &single_params, batch, &mut out, &mut stats);
+        } else {
+            packet_tile(p, rays, &ctx, &tile, &cones, &single_params, &mut out, &mut stats);
         }
     }
     stats
+}
+
+/// A tile's columns, `x0..x1`.
+struct Tile {
+    x0: usize,
+    x1: usize,
+}
+
+impl Tile {
+    /// Top-left pixels (column in the frame, row in the band) of the tile's packets for lane type
+    /// `T`, row by row.
+    fn packets<T: Real>(&self, rows: usize) -> impl Iterator<Item = (usize, usize)> + use<T> {
+        let (x0, x1, (pw, ph)) = (self.x0, self.x1, packet_shape::<T>());
+        (0..rows).step_by(ph).flat_map(move |py| (x0..x1).step_by(pw).map(move |px| (px, py)))
+    }
+}
+
+/// Pixel offsets of a packet's lanes from its top-left pixel.
+#[inline]
+fn lane_offsets<T: Real>() -> (T, T) {
+    let pw = packet_shape::<T>().0;
+    (T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64))
+}
+
+/// Each lane's ray interval: clipped to the scene bounds and to `[min_dist, max_dist)`, starting
+/// no earlier than where its cone stopped. Lanes whose interval is empty never march.
+#[inline]
+fn clip<T: Real>(p: &Prepared<T>, origin: DVec3, dir: &V3<T>, cone_start: T) -> (T, T) {
+    let m = &p.scene.march;
+    let (b0, b1) =
+        if m.bounds { p.bounds.ray_interval_lanes(origin, dir) } else { (T::zero(), T::splat(f64::INFINITY)) };
+    (b0.max(T::splat(m.min_dist)).max(cone_start), b1.min(T::splat(m.max_dist)))
+}
+
+/// The tile packet by packet, each marched until its last lane stops (or hands it back).
+#[allow(clippy::too_many_arguments)]
+fn packet_tile<T: Real>(
+    p: &Prepared<T>,
+    rays: &RayGen,
+    ctx: &PacketCtx<'_, T>,
+    tile: &Tile,
+    cones: &[f64; CONES],
+    single_params: &MarchParams<f32>,
+    out: &mut BandOut<'_>,
+    stats: &mut Stats,
+) {
+    let origin = rays.eye - p.origin;
+    let (lane_dx, lane_dy) = lane_offsets::<T>();
+    for (px, py) in tile.packets::<T>(out.rows) {
+        let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tile.x0) / CONE_TILE]);
+        let dir = rays.packet_dirs::<T>((px as f64, (out.y0 + py) as f64), lane_dx, lane_dy);
+        let (t0, t1) = clip(p, origin, &dir, cone_start);
+        let active = t0.lt(t1) & mask_of::<T>(out.inside::<T>((px, py)));
+        let mut res = if T::any(active) {
+            march(&p.dist, &ctx.origin, &dir, t0, t1, active, ctx.params)
+        } else {
+            MarchResult::nothing(t0)
+        };
+        if T::any(res.pending) {
+            finish_lanes(p, &mut res, origin, &dir, t1, single_params, stats);
+        }
+        stats.sdf_evals += res.evals as u64 * T::LANES as u64;
+        stats.lane_slots += res.evals as u64 * T::LANES as u64;
+        let m = Marched { dir, t: res.t, hit: res.hit, steps: res.steps, exhausted: res.exhausted, refine: false };
+        shade_packet(ctx, m, (px, py), out, stats);
+    }
+}
+
+/// The tile as one ray stream: every ray generated packet-wide into `b`, the open ones marched
+/// with lane refill, the hand-backs finished one by one, then the packets shaded.
+#[allow(clippy::too_many_arguments)]
+fn stream_tile<T: Real>(
+    p: &Prepared<T>,
+    rays: &RayGen,
+    ctx: &PacketCtx<'_, T>,
+    tile: &Tile,
+    cones: &[f64; CONES],
+    single_params: &MarchParams<f32>,
+    b: &mut RayBatch<T>,
+    out: &mut BandOut<'_>,
+    stats: &mut Stats,
+) {
+    let origin = rays.eye - p.origin;
+    let (lane_dx, lane_dy) = lane_offsets::<T>();
+    b.queued = 0;
+    for (k, (px, py)) in tile.packets::<T>(out.rows).enumerate() {
+        let base = k * T::LANES;
+        let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tile.x0) / CONE_TILE]);
+        let dir = rays.packet_dirs::<T>((px as f64, (out.y0 + py) as f64), lane_dx, lane_dy);
+        let (t0, t1) = clip(p, origin, &dir, cone_start);
+        dir.x.write_lanes(&mut b.dir[0][base..]);
+        dir.y.write_lanes(&mut b.dir[1][base..]);
+        dir.z.write_lanes(&mut b.dir[2][base..]);
+        t0.write_lanes(&mut b.t[base..]);
+        t1.write_lanes(&mut b.t1[base..]);
+        T::zero().write_lanes(&mut b.steps[base..]);
+        T::zero().write_lanes(&mut b.hit[base..]);
+        T::zero().write_lanes(&mut b.exhausted[base..]);
+        let open = T::bitmask(t0.lt(t1)) & out.inside::<T>((px, py));
+        for i in (0..T::LANES).filter(|&i| open >> i & 1 == 1) {
+            b.queue[b.queued] = (base + i) as u16;
+            b.queued += 1;
+        }
+    }
+    let st = march_stream(&p.dist, &ctx.origin, b, ctx.params);
+    stats.sdf_evals += st.evals as u64 * T::LANES as u64;
+    stats.lane_slots += st.evals as u64 * T::LANES as u64;
+    for &r in &st.pending[..st.pending_count] {
+        finish_ray(p, b, r as usize, origin, single_params, stats);
+    }
+    for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
+        shade_packet(ctx, Marched::from_batch(b, k * T::LANES), corner, out, stats);
+    }
+}
+
+/// Finishes ray `r`, handed back by the stream, with the f32 closure and the steps it has left
+/// (refinement follows with its packet).
+fn finish_ray<T: Real>(
+    p: &Prepared<T>,
+    b: &mut RayBatch<T>,
+    r: usize,
+    origin: DVec3,
+    params: &MarchParams<f32>,
+    stats: &mut Stats,
+) {
+    let Some(single) = &p.single else { return };
+    let (t, t1, taken) = (b.t[r].into(), b.t1[r].into(), b.steps[r].into());
+    let d = V3::new(b.dir[0][r].into() as f32, b.dir[1][r].into() as f32, b.dir[2][r].into() as f32);
+    let m = MarchParams {
+        max_steps: params.max_steps.saturating_sub(taken as u32).max(1),
+        refine: false,
+        bisect: 0,
+        ..*params
+    };
+    let res = march(single, &V3::<f32>::splat(origin), &d, t as f32, t1 as f32, true, &m);
+    stats.sdf_evals += res.evals as u64;
+    stats.lane_slots += res.evals as u64;
+    b.t[r] = T::Elem::from(res.t);
+    b.steps[r] = T::Elem::from((taken + res.steps as f64) as f32);
+    b.hit[r] = T::Elem::from(res.hit as u8 as f32);
+    b.exhausted[r] = T::Elem::from(res.exhausted as u8 as f32);
+}
+
+/// A mask from bits.
+#[inline]
+fn mask_of<T: Real>(bits: u32) -> T::Mask {
+    if bits == all_lanes::<T>() {
+        return T::mask_splat(true);
+    }
+    T::from_lanes(|i| (bits >> i & 1) as f64).gt(T::splat(0.5))
 }
 
 /// Finishes the lanes a packet handed back, one f32 lane at a time with the same settings and
@@ -180,43 +277,4 @@ fn finish_lanes<T: Real>(
     res.hit = mask(hit);
     res.exhausted = mask(exhausted);
     res.pending = mask(0);
-}
-
-/// Shades the hit lanes of a packet: material lookup, then each material present in the packet.
-fn shade<T: Real>(p: &Prepared<T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
-    let lighting = &p.lighting;
-    let lanes = T::LANES as u64;
-    let ids = p.materials.as_ref().map(|m| {
-        stats.sdf_evals += lanes;
-        m(&pos).1
-    });
-    let occlusion = match lighting.ao {
-        Some(strength) => {
-            let (o, e) = ambient_occlusion(&p.dist, pos, n, strength);
-            stats.sdf_evals += e as u64 * lanes;
-            o
-        }
-        None => T::one(),
-    };
-    let mut shadow = |i: usize, l: &V3<T>| -> T {
-        let Some(k) = lighting.shadows else { return T::one() };
-        let to_light = V3::<T>::splat(lighting.lights[i].pos) - pos;
-        let start = pos + n * T::splat(2e-3);
-        let (v, e) = soft_shadow(&p.dist, start, *l, to_light.length(), k, hit);
-        stats.sdf_evals += e as u64 * lanes;
-        v
-    };
-    let mut colour = V3::<T>::splat(DVec3::ZERO);
-    for (id, m) in p.table.materials.iter().enumerate() {
-        let mask = match ids {
-            Some(ids) => hit & (ids - T::splat(id as f64)).abs().lt(T::splat(0.5)),
-            None if id == 0 => hit,
-            None => continue,
-        };
-        if T::any(mask) {
-            let c = shade_material(m, lighting, pos, n, eye, occlusion, &mut shadow);
-            colour = V3::select(mask, c, colour);
-        }
-    }
-    colour
 }

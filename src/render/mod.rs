@@ -3,6 +3,7 @@
 
 mod band;
 mod frame;
+mod packet;
 mod prepared;
 
 pub use frame::{Frame, Stats, View};

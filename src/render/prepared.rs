@@ -1,6 +1,6 @@
 //! A scene compiled for one lane type: closures, material table, bounds, lighting.
 
-use super::band::render_band;
+use super::band::{BandOut, render_band};
 use super::{Frame, RenderOptions, Stats};
 use crate::compile::{Eval, MaterialEval, MaterialTable, compile, compile_materials};
 use crate::lanes::Real;
@@ -37,7 +37,16 @@ pub struct Prepared<T: Real> {
     pub bisect: u32,
     /// The same tree for one f32 lane, for packets that hand their last lanes back (SIMD only).
     pub single: Option<Eval<f32>>,
+    /// Whether tiles are marched as ray streams (lanes refilled as rays stop) rather than packet
+    /// by packet: chosen when the tree is large enough that a packet evaluation costs more than
+    /// the scalar work of refilling lanes (see [`STREAM_MIN_NODES`]).
+    pub stream: bool,
 }
+
+/// Smallest tree (nodes after simplification) marched as ray streams. Measured on the 2-core
+/// test machine: part 6 (26 nodes) 7 % faster streamed, the showcase 4 %; parts 2 and 4 (1 and 3
+/// nodes) 5–9 % slower, their evaluation being cheaper than a refill.
+pub const STREAM_MIN_NODES: usize = 12;
 
 impl<T: Real> Prepared<T> {
     /// Simplifies and compiles `scene`'s tree for `T`.
@@ -65,6 +74,7 @@ impl<T: Real> Prepared<T> {
             lighting,
             bisect: 0,
             single: (T::LANES > 1).then(|| compile::<f32>(&tree)),
+            stream: T::LANES > 1 && tree.node_count() >= STREAM_MIN_NODES,
         }
     }
 
@@ -109,8 +119,8 @@ impl<T: Real> Prepared<T> {
             .enumerate()
             .map(|(band, ((rgba, depth), steps))| {
                 let y0 = band * BAND_ROWS;
-                let rows = BAND_ROWS.min(h - y0);
-                render_band(self, &rays, &params, opts.view, y0, rows, w, h, rgba, depth, steps)
+                let out = BandOut { y0, rows: BAND_ROWS.min(h - y0), width: w, rgba, depth, steps };
+                render_band(self, &rays, &params, opts.view, out)
             })
             .reduce(Stats::default, |mut a, b| {
                 a.add(&b);

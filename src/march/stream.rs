@@ -1,0 +1,177 @@
+//! The ray stream: a batch of rays marched through the lanes of one packet, each lane taking the
+//! next ray of the queue as soon as its own stops.
+//!
+//! Why: a 4×2 packet marches until its slowest lane stops while the others idle, and near
+//! silhouettes one grazing ray can keep seven lanes idle for dozens of steps. Here a lane idles
+//! only once the queue is empty. Each ray's arithmetic is the packet marcher's (both drive
+//! [`LaneState`]), so the outcome of a ray does not depend on the lane or the neighbours it was
+//! marched with. Refilling lanes costs scalar work every step, so the stream pays only where a
+//! packet evaluation is expensive (see the renderer's choice).
+
+use super::{LaneState, MarchParams, march};
+use crate::compile::Eval;
+use crate::lanes::{Real, V3};
+use glam::DVec3;
+
+/// Most rays in one batch (a 32×16-pixel tile).
+pub const BATCH: usize = 512;
+
+/// Rays to march, structure of arrays: inputs filled by the caller, outcomes written back.
+#[derive(Clone, Debug)]
+pub struct RayBatch<T: Real> {
+    /// Unit directions, one array per axis.
+    pub dir: [[T::Elem; BATCH]; 3],
+    /// Where each ray starts; after the march, where it stopped.
+    pub t: [T::Elem; BATCH],
+    /// End of each ray's interval: a miss once it is reached.
+    pub t1: [T::Elem; BATCH],
+    /// Steps each ray took (outcome).
+    pub steps: [T::Elem; BATCH],
+    /// 1 where the ray hit a surface, 0 elsewhere (outcome).
+    pub hit: [T::Elem; BATCH],
+    /// 1 where the ray was still marching at the step cap (outcome).
+    pub exhausted: [T::Elem; BATCH],
+    /// Indices of the rays to march, in order; rays not queued keep their inputs.
+    pub queue: [u16; BATCH],
+    /// Length of the queue.
+    pub queued: usize,
+}
+
+impl<T: Real> Default for RayBatch<T> {
+    fn default() -> Self {
+        let z = [T::Elem::default(); BATCH];
+        RayBatch { dir: [z; 3], t: z, t1: z, steps: z, hit: z, exhausted: z, queue: [0; BATCH], queued: 0 }
+    }
+}
+
+/// What a stream cost, and the rays it handed back unfinished.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StreamStats {
+    /// Packet evaluations (each evaluates `T::LANES` points).
+    pub evals: u32,
+    /// Rays handed back still marching (see [`MarchParams::handoff`]): their `t` is the last
+    /// point known safe and their `steps` the steps taken so far; `hit` and `exhausted` are 0.
+    pub pending: [u16; 8],
+    /// How many of `pending` are set.
+    pub pending_count: usize,
+}
+
+/// Marches the queued rays of `batch` from `origin` and writes their outcomes into it.
+///
+/// Idle lanes take new rays before every evaluation while the queue lasts. Once it is empty and
+/// no more than [`MarchParams::handoff`] lanes are still marching, those rays are handed back in
+/// [`StreamStats::pending`]. Refinement is left to the caller (it needs only the hit points).
+pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T>, m: &MarchParams<T>) -> StreamStats {
+    if T::LANES == 1 {
+        return march_one_by_one(f, origin, batch, m);
+    }
+    let all = if T::LANES >= 32 { u32::MAX } else { (1u32 << T::LANES) - 1 };
+    let max_steps = T::splat(m.max_steps as f64);
+    let mut stats = StreamStats::default();
+    let mut slot = [0usize; 8];
+    let mut held = 0u32;
+    let mut next = 0;
+    let mut s = LaneState::new(T::zero(), T::zero(), T::mask_splat(false), m);
+    let mut dir = V3::<T>::splat(DVec3::ZERO);
+    loop {
+        let idle = all & !T::bitmask(s.active);
+        if idle != 0 {
+            store(batch, &slot, idle & held, &s);
+            held &= !idle;
+            if next < batch.queued {
+                let (g, got) = refill(batch, &mut slot, idle, &mut next);
+                held |= got;
+                let fresh = T::read_lanes(&g[5]).gt(T::splat(0.5));
+                let d = V3::new(T::read_lanes(&g[0]), T::read_lanes(&g[1]), T::read_lanes(&g[2]));
+                dir = V3::select(fresh, d, dir);
+                s.restart(fresh, T::read_lanes(&g[3]), T::read_lanes(&g[4]), m);
+            }
+        }
+        if !T::any(s.active) {
+            break;
+        }
+        if next >= batch.queued && T::bitmask(s.active).count_ones() <= m.handoff {
+            // The queue is empty and one or two lanes are left: eight-wide steps for them would
+            // waste the rest, so they go back to the caller from their last safe point.
+            let live = T::bitmask(s.active);
+            s.t = s.safe_t();
+            store(batch, &slot, live, &s);
+            for i in (0..T::LANES).filter(|&i| live >> i & 1 == 1) {
+                stats.pending[stats.pending_count] = slot[i] as u16;
+                stats.pending_count += 1;
+            }
+            return stats;
+        }
+        s.step(f(&(*origin + dir * s.t)), m);
+        stats.evals += 1;
+        let capped = s.active & s.steps.ge(max_steps);
+        if T::any(capped) {
+            s.retire_capped(capped, m);
+        }
+    }
+    stats
+}
+
+/// One lane: nothing to refill, so each ray is simply the article's loop, one after another.
+fn march_one_by_one<T: Real>(f: &Eval<T>, origin: &V3<T>, b: &mut RayBatch<T>, m: &MarchParams<T>) -> StreamStats {
+    let m = MarchParams { refine: false, bisect: 0, handoff: 0, ..*m };
+    let mut stats = StreamStats::default();
+    for &r in &b.queue[..b.queued] {
+        let r = r as usize;
+        let ray = |a: &[T::Elem; BATCH]| T::read_lanes(&a[r..]);
+        let dir = V3::new(ray(&b.dir[0]), ray(&b.dir[1]), ray(&b.dir[2]));
+        let res = march(f, origin, &dir, ray(&b.t), ray(&b.t1), T::mask_splat(true), &m);
+        stats.evals += res.evals;
+        res.t.write_lanes(&mut b.t[r..]);
+        res.steps.write_lanes(&mut b.steps[r..]);
+        let flag = |on: T::Mask| T::Elem::from(T::bitmask(on) as f32);
+        b.hit[r] = flag(res.hit);
+        b.exhausted[r] = flag(res.exhausted);
+    }
+    stats
+}
+
+/// Writes the outcome of the lanes in `lanes` to their rays.
+#[inline]
+fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; 8], lanes: u32, s: &LaneState<T>) {
+    if lanes == 0 {
+        return;
+    }
+    let (mut t, mut steps) = ([T::Elem::default(); 8], [T::Elem::default(); 8]);
+    s.t.write_lanes(&mut t);
+    s.steps.write_lanes(&mut steps);
+    let (hit, exhausted) = (T::bitmask(s.hit), T::bitmask(s.exhausted));
+    let flag = |bits: u32, i: usize| T::Elem::from((bits >> i & 1) as f32);
+    for i in (0..T::LANES).filter(|&i| lanes >> i & 1 == 1) {
+        let r = slot[i];
+        b.t[r] = t[i];
+        b.steps[r] = steps[i];
+        b.hit[r] = flag(hit, i);
+        b.exhausted[r] = flag(exhausted, i);
+    }
+}
+
+/// Gives the next queued rays to the lanes of `idle`: their inputs gathered lane by lane
+/// (direction x, y, z, t0, t1, and 1 in the sixth row for each lane that got a ray), and the
+/// lanes that got one.
+#[inline]
+fn refill<T: Real>(b: &RayBatch<T>, slot: &mut [usize; 8], idle: u32, next: &mut usize) -> ([[T::Elem; 8]; 6], u32) {
+    let mut g = [[T::Elem::default(); 8]; 6];
+    let mut got = 0;
+    for i in (0..T::LANES).filter(|&i| idle >> i & 1 == 1) {
+        if *next >= b.queued {
+            break;
+        }
+        let r = b.queue[*next] as usize;
+        *next += 1;
+        slot[i] = r;
+        got |= 1 << i;
+        g[0][i] = b.dir[0][r];
+        g[1][i] = b.dir[1][r];
+        g[2][i] = b.dir[2][r];
+        g[3][i] = b.t[r];
+        g[4][i] = b.t1[r];
+        g[5][i] = T::Elem::from(1.0);
+    }
+    (g, got)
+}

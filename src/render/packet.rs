@@ -1,0 +1,223 @@
+//! One packet of a marched tile: hits refined, normals and colour computed packet-wide for the
+//! lanes that hit, then the pixels stored with the frame's counters.
+
+use super::band::{BandOut, all_lanes, packet_shape};
+use super::frame::{heat, to_byte};
+use super::{Prepared, Stats, View};
+use crate::lanes::{Real, V3};
+use crate::march::{MarchParams, RayBatch, refine_hits};
+use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
+use glam::DVec3;
+
+/// What every packet of a band shares, made once per band.
+pub(crate) struct PacketCtx<'a, T: Real> {
+    p: &'a Prepared<T>,
+    /// The march's constants (refinement happens here for streamed tiles).
+    pub params: &'a MarchParams<T>,
+    view: View,
+    /// The camera-relative eye, in lanes.
+    pub origin: V3<T>,
+    /// Whether the packet needs normals (its materials or the view).
+    normals: bool,
+    background: V3<T>,
+    /// The background as an RGBA8 pixel (little-endian u32).
+    background_rgba: u32,
+}
+
+impl<'a, T: Real> PacketCtx<'a, T> {
+    /// The shared state of the packets of `p` seen from `origin`.
+    pub fn new(p: &'a Prepared<T>, origin: V3<T>, params: &'a MarchParams<T>, view: View) -> Self {
+        let [r, g, b] = p.scene.background.to_array().map(to_byte);
+        PacketCtx {
+            p,
+            params,
+            view,
+            origin,
+            normals: (p.needs_normals && view == View::Color) || view == View::Normals,
+            background: V3::splat(p.scene.background),
+            background_rgba: u32::from_le_bytes([r, g, b, 255]),
+        }
+    }
+}
+
+/// A marched packet: the rays' directions and outcomes.
+pub(crate) struct Marched<T: Real> {
+    pub dir: V3<T>,
+    pub t: T,
+    pub hit: T::Mask,
+    pub steps: T,
+    pub exhausted: T::Mask,
+    /// Whether the hits still need refining (the stream leaves that to the shading).
+    pub refine: bool,
+}
+
+impl<T: Real> Marched<T> {
+    /// The packet of `b` whose rays start at index `base`.
+    #[inline]
+    pub fn from_batch(b: &RayBatch<T>, base: usize) -> Self {
+        let lanes = |a: &[T::Elem]| T::read_lanes(&a[base..]);
+        let half = T::splat(0.5);
+        Marched {
+            dir: V3::new(lanes(&b.dir[0]), lanes(&b.dir[1]), lanes(&b.dir[2])),
+            t: lanes(&b.t),
+            hit: lanes(&b.hit).gt(half),
+            steps: lanes(&b.steps),
+            exhausted: lanes(&b.exhausted).gt(half),
+            refine: true,
+        }
+    }
+}
+
+/// The packet `m` whose top-left pixel is `corner`.
+#[inline]
+pub(crate) fn shade_packet<T: Real>(
+    ctx: &PacketCtx<'_, T>,
+    m: Marched<T>,
+    corner: (usize, usize),
+    out: &mut BandOut<'_>,
+    stats: &mut Stats,
+) {
+    let (p, view) = (ctx.p, ctx.view);
+    let march_s = &p.scene.march;
+    let half = T::splat(0.5);
+    let (dir, mut t, hit) = (m.dir, m.t, m.hit);
+    let steps = m.steps.to_f32_lanes();
+    let exhausted = T::bitmask(m.exhausted);
+    let valid = out.inside::<T>(corner);
+    if !T::any(hit) && view != View::Steps {
+        return store_background(ctx, &steps, exhausted & valid, valid, corner, out, stats);
+    }
+    let mut colour = ctx.background;
+    let mut nrm = V3::<T>::splat(DVec3::ZERO);
+    if T::any(hit) {
+        if m.refine && (ctx.params.refine || ctx.params.bisect > 0) {
+            let evals = refine_hits(&p.dist, &ctx.origin, &dir, &mut t, hit, ctx.params);
+            stats.sdf_evals += evals as u64 * T::LANES as u64;
+        }
+        let pos = ctx.origin + dir * t;
+        if ctx.normals {
+            let (n, e) = normal(&p.dist, pos, march_s.normal_epsilon, march_s.normals);
+            nrm = n;
+            stats.sdf_evals += e as u64 * T::LANES as u64;
+        }
+        if view == View::Color {
+            let shaded = shade(p, pos, nrm, ctx.origin, hit, stats);
+            colour = V3::select(hit, shaded, colour);
+        }
+    }
+    // Everything per lane is computed packet-wide first, counters included; the loop only stores.
+    let shown = match view {
+        View::Color | View::Steps => colour,
+        View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, colour),
+        View::Depth => {
+            let g = T::one() - t * T::splat(1.0 / march_s.max_dist);
+            V3::select(hit, V3::new(g, g, g), colour)
+        }
+    };
+    let nan = match view {
+        View::Steps => 0,
+        _ => T::bitmask(shown.x.is_nan() | shown.y.is_nan() | shown.z.is_nan()) & valid,
+    };
+    stats.rays += valid.count_ones() as u64;
+    stats.hits += (T::bitmask(hit) & valid).count_ones() as u64;
+    stats.exhausted += (exhausted & valid).count_ones() as u64;
+    stats.nan_pixels += nan.count_ones() as u64;
+    // Rays that were not queued took no steps, so the packet's sum is the valid lanes' sum.
+    stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
+    let depth = T::select(hit, t, T::splat(f64::INFINITY)).to_f32_lanes();
+    // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
+    let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
+    let packed = (byte(shown.x) + byte(shown.y) * T::splat(256.0) + byte(shown.z) * T::splat(65536.0)).to_f32_lanes();
+    let max_steps = march_s.max_steps as f64;
+    let mut put = |idx: usize, i: usize| {
+        out.depth[idx] = depth[i];
+        out.steps[idx] = steps[i].min(u16::MAX as f32) as u16;
+        let rgba = if view == View::Steps {
+            let [r, g, b] = heat(steps[i] as f64 / max_steps).map(to_byte);
+            u32::from_le_bytes([r, g, b, 255])
+        } else if nan >> i & 1 == 1 {
+            ctx.background_rgba
+        } else {
+            packed[i] as u32 | 0xff00_0000
+        };
+        out.rgba[idx * 4..idx * 4 + 4].copy_from_slice(&rgba.to_le_bytes());
+    };
+    let (pw, ph) = packet_shape::<T>();
+    let width = out.width;
+    if valid == all_lanes::<T>() {
+        // The common case, a whole packet inside the image: row by row, no per-lane tests.
+        for row in 0..ph {
+            let first = (corner.1 + row) * width + corner.0;
+            for col in 0..pw {
+                put(first + col, row * pw + col);
+            }
+        }
+    } else {
+        for i in (0..T::LANES).filter(|&i| valid >> i & 1 == 1) {
+            put((corner.1 + i / pw) * width + corner.0 + i % pw, i);
+        }
+    }
+}
+
+/// A packet that hit nothing: the background, infinite depth, and the steps its rays took.
+#[inline]
+fn store_background<T: Real>(
+    ctx: &PacketCtx<'_, T>,
+    steps: &[f32; 8],
+    exhausted: u32,
+    valid: u32,
+    (px, py): (usize, usize),
+    out: &mut BandOut<'_>,
+    stats: &mut Stats,
+) {
+    stats.rays += valid.count_ones() as u64;
+    stats.exhausted += exhausted.count_ones() as u64;
+    stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
+    let pw = packet_shape::<T>().0;
+    let rgba = ctx.background_rgba.to_le_bytes();
+    for i in (0..T::LANES).filter(|&i| valid >> i & 1 == 1) {
+        let idx = (py + i / pw) * out.width + px + i % pw;
+        out.depth[idx] = f32::INFINITY;
+        out.steps[idx] = steps[i].min(u16::MAX as f32) as u16;
+        out.rgba[idx * 4..idx * 4 + 4].copy_from_slice(&rgba);
+    }
+}
+
+/// Shades the hit lanes of a packet: material lookup, then each material present in the packet.
+fn shade<T: Real>(p: &Prepared<T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
+    let lighting = &p.lighting;
+    let lanes = T::LANES as u64;
+    let ids = p.materials.as_ref().map(|m| {
+        stats.sdf_evals += lanes;
+        m(&pos).1
+    });
+    let occlusion = match lighting.ao {
+        Some(strength) => {
+            let (o, e) = ambient_occlusion(&p.dist, pos, n, strength);
+            stats.sdf_evals += e as u64 * lanes;
+            o
+        }
+        None => T::one(),
+    };
+    let mut shadow = |i: usize, l: &V3<T>| -> T {
+        let Some(k) = lighting.shadows else { return T::one() };
+        let to_light = V3::<T>::splat(lighting.lights[i].pos) - pos;
+        let start = pos + n * T::splat(2e-3);
+        let (v, e) = soft_shadow(&p.dist, start, *l, to_light.length(), k, hit);
+        stats.sdf_evals += e as u64 * lanes;
+        v
+    };
+    let mut colour = V3::<T>::splat(DVec3::ZERO);
+    for (id, m) in p.table.materials.iter().enumerate() {
+        let mask = match ids {
+            Some(ids) => hit & (ids - T::splat(id as f64)).abs().lt(T::splat(0.5)),
+            None if id == 0 => hit,
+            None => continue,
+        };
+        if T::any(mask) {
+            let c = shade_material(m, lighting, pos, n, eye, occlusion, &mut shadow);
+            colour = V3::select(mask, c, colour);
+        }
+    }
+    colour
+}
