@@ -53,6 +53,38 @@ impl BandOut<'_> {
     }
 }
 
+/// What the tiles of a band share.
+struct BandCtx<'a, T: Real> {
+    p: &'a Prepared<T>,
+    rays: &'a RayGen,
+    packets: PacketCtx<'a, T>,
+    /// The camera-relative eye.
+    origin: DVec3,
+    /// Settings for rays handed to the f32 closure.
+    single: MarchParams<f32>,
+    /// Pixel offsets of a packet's lanes from its top-left pixel.
+    lane_dx: T,
+    lane_dy: T,
+}
+
+impl<T: Real> BandCtx<'_, T> {
+    /// The rays of the packet at `(px, py)` of `tile`: directions, and each lane's interval
+    /// clipped to the scene bounds and to `[min_dist, max_dist)`, starting no earlier than where
+    /// its cone stopped. Lanes whose interval is empty never march.
+    #[inline]
+    fn packet_rays(&self, tile: &Tile, cones: &[f64; CONES], (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
+        let (p, m) = (self.p, &self.p.scene.march);
+        let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tile.x0) / CONE_TILE]);
+        let dir = self.rays.packet_dirs::<T>((px as f64, (y0 + py) as f64), self.lane_dx, self.lane_dy);
+        let (b0, b1) = if m.bounds {
+            p.bounds.ray_interval_lanes(self.origin, &dir)
+        } else {
+            (T::zero(), T::splat(f64::INFINITY))
+        };
+        (dir, b0.max(T::splat(m.min_dist)).max(cone_start), b1.min(T::splat(m.max_dist)))
+    }
+}
+
 /// Renders one band (see the module comment).
 pub(crate) fn render_band<T: Real>(
     p: &Prepared<T>,
@@ -65,9 +97,18 @@ pub(crate) fn render_band<T: Real>(
     let march_s = &p.scene.march;
     // Camera-relative: positions are offsets from the point the tree was compiled around.
     let origin = rays.eye - p.origin;
-    let ctx = PacketCtx::new(p, V3::splat(origin), params, view);
-    let mut single_params = MarchParams::<f32>::new(march_s, rays.pixel_angle);
-    single_params.bisect = params.bisect;
+    let mut single = MarchParams::<f32>::new(march_s, rays.pixel_angle);
+    single.bisect = params.bisect;
+    let pw = packet_shape::<T>().0;
+    let band = BandCtx {
+        p,
+        rays,
+        packets: PacketCtx::new(p, V3::splat(origin), params, view),
+        origin,
+        single,
+        lane_dx: T::from_lanes(|i| (i % pw) as f64),
+        lane_dy: T::from_lanes(|i| (i / pw) as f64),
+    };
     let tile_w = CONES / 2 * CONE_TILE;
     // On the stack, made once per band and only when streaming.
     let mut batch: Option<RayBatch<T>> = None;
@@ -83,9 +124,9 @@ pub(crate) fn render_band<T: Real>(
         let tile = Tile { x0: tx, x1: (tx + tile_w).min(out.width) };
         if p.stream {
             let batch = batch.get_or_insert_with(RayBatch::default);
-            stream_tile(p, rays, &ctx, &tile, &cones, &single_params, batch, &mut out, &mut stats);
+            stream_tile(&band, &tile, &cones, batch, &mut out, &mut stats);
         } else {
-            packet_tile(p, rays, &ctx, &tile, &cones, &single_params, &mut out, &mut stats);
+            packet_tile(&band, &tile, &cones, &mut out, &mut stats);
         }
     }
     stats
@@ -106,79 +147,48 @@ impl Tile {
     }
 }
 
-/// Pixel offsets of a packet's lanes from its top-left pixel.
-#[inline]
-fn lane_offsets<T: Real>() -> (T, T) {
-    let pw = packet_shape::<T>().0;
-    (T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64))
-}
-
-/// Each lane's ray interval: clipped to the scene bounds and to `[min_dist, max_dist)`, starting
-/// no earlier than where its cone stopped. Lanes whose interval is empty never march.
-#[inline]
-fn clip<T: Real>(p: &Prepared<T>, origin: DVec3, dir: &V3<T>, cone_start: T) -> (T, T) {
-    let m = &p.scene.march;
-    let (b0, b1) =
-        if m.bounds { p.bounds.ray_interval_lanes(origin, dir) } else { (T::zero(), T::splat(f64::INFINITY)) };
-    (b0.max(T::splat(m.min_dist)).max(cone_start), b1.min(T::splat(m.max_dist)))
-}
-
 /// The tile packet by packet, each marched until its last lane stops (or hands it back).
-#[allow(clippy::too_many_arguments)]
 fn packet_tile<T: Real>(
-    p: &Prepared<T>,
-    rays: &RayGen,
-    ctx: &PacketCtx<'_, T>,
+    band: &BandCtx<'_, T>,
     tile: &Tile,
     cones: &[f64; CONES],
-    single_params: &MarchParams<f32>,
     out: &mut BandOut<'_>,
     stats: &mut Stats,
 ) {
-    let origin = rays.eye - p.origin;
-    let (lane_dx, lane_dy) = lane_offsets::<T>();
-    for (px, py) in tile.packets::<T>(out.rows) {
-        let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tile.x0) / CONE_TILE]);
-        let dir = rays.packet_dirs::<T>((px as f64, (out.y0 + py) as f64), lane_dx, lane_dy);
-        let (t0, t1) = clip(p, origin, &dir, cone_start);
-        let active = t0.lt(t1) & mask_of::<T>(out.inside::<T>((px, py)));
+    let (p, ctx) = (band.p, &band.packets);
+    for corner in tile.packets::<T>(out.rows) {
+        let (dir, t0, t1) = band.packet_rays(tile, cones, corner, out.y0);
+        let active = t0.lt(t1) & mask_of::<T>(out.inside::<T>(corner));
         let mut res = if T::any(active) {
             march(&p.dist, &ctx.origin, &dir, t0, t1, active, ctx.params)
         } else {
             MarchResult::nothing(t0)
         };
         if T::any(res.pending) {
-            finish_lanes(p, &mut res, origin, &dir, t1, single_params, stats);
+            finish_lanes(p, &mut res, band.origin, &dir, t1, &band.single, stats);
         }
         stats.sdf_evals += res.evals as u64 * T::LANES as u64;
         stats.lane_slots += res.evals as u64 * T::LANES as u64;
         let m = Marched { dir, t: res.t, hit: res.hit, steps: res.steps, exhausted: res.exhausted, refine: false };
-        shade_packet(ctx, m, (px, py), out, stats);
+        shade_packet(ctx, m, corner, out, stats);
     }
 }
 
 /// The tile as one ray stream: every ray generated packet-wide into `b`, the open ones marched
 /// with lane refill, the hand-backs finished one by one, then the packets shaded.
-#[allow(clippy::too_many_arguments)]
 fn stream_tile<T: Real>(
-    p: &Prepared<T>,
-    rays: &RayGen,
-    ctx: &PacketCtx<'_, T>,
+    band: &BandCtx<'_, T>,
     tile: &Tile,
     cones: &[f64; CONES],
-    single_params: &MarchParams<f32>,
     b: &mut RayBatch<T>,
     out: &mut BandOut<'_>,
     stats: &mut Stats,
 ) {
-    let origin = rays.eye - p.origin;
-    let (lane_dx, lane_dy) = lane_offsets::<T>();
+    let (p, ctx) = (band.p, &band.packets);
     b.queued = 0;
-    for (k, (px, py)) in tile.packets::<T>(out.rows).enumerate() {
+    for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         let base = k * T::LANES;
-        let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tile.x0) / CONE_TILE]);
-        let dir = rays.packet_dirs::<T>((px as f64, (out.y0 + py) as f64), lane_dx, lane_dy);
-        let (t0, t1) = clip(p, origin, &dir, cone_start);
+        let (dir, t0, t1) = band.packet_rays(tile, cones, corner, out.y0);
         dir.x.write_lanes(&mut b.dir[0][base..]);
         dir.y.write_lanes(&mut b.dir[1][base..]);
         dir.z.write_lanes(&mut b.dir[2][base..]);
@@ -187,7 +197,7 @@ fn stream_tile<T: Real>(
         T::zero().write_lanes(&mut b.steps[base..]);
         T::zero().write_lanes(&mut b.hit[base..]);
         T::zero().write_lanes(&mut b.exhausted[base..]);
-        let open = T::bitmask(t0.lt(t1)) & out.inside::<T>((px, py));
+        let open = T::bitmask(t0.lt(t1)) & out.inside::<T>(corner);
         for i in (0..T::LANES).filter(|&i| open >> i & 1 == 1) {
             b.queue[b.queued] = (base + i) as u16;
             b.queued += 1;
@@ -197,7 +207,7 @@ fn stream_tile<T: Real>(
     stats.sdf_evals += st.evals as u64 * T::LANES as u64;
     stats.lane_slots += st.evals as u64 * T::LANES as u64;
     for &r in &st.pending[..st.pending_count] {
-        finish_ray(p, b, r as usize, origin, single_params, stats);
+        finish_ray(p, b, r as usize, band.origin, &band.single, stats);
     }
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         shade_packet(ctx, Marched::from_batch(b, k * T::LANES), corner, out, stats);
