@@ -87,9 +87,39 @@ impl RayGen {
     /// (`lane_dx[i]`, `lane_dy[i]`) pixels; computed in the lane type.
     #[inline]
     pub fn packet_dirs<T: Real>(&self, corner: (f64, f64), lane_dx: T, lane_dy: T) -> V3<T> {
-        let vx = T::splat(corner.0 + 0.5 - self.cx) + lane_dx;
-        let vy = T::splat(self.cy - (corner.1 + 0.5)) - lane_dy;
-        let (s, u, f) = (V3::<T>::splat(self.s), V3::<T>::splat(self.u), V3::<T>::splat(self.f * self.z));
-        (s * vx + u * vy + f).normalize_or_zero()
+        self.lanes::<T>(lane_dx, lane_dy).dirs(corner)
+    }
+
+    /// The camera's constants in lane type `T`, for generating many packets.
+    #[inline]
+    pub fn lanes<T: Real>(&self, lane_dx: T, lane_dy: T) -> LaneRays<T> {
+        LaneRays {
+            s: V3::splat(self.s),
+            u: V3::splat(self.u),
+            fz: V3::splat(self.f * self.z),
+            lane_x: lane_dx + T::splat(0.5 - self.cx),
+            lane_y: T::splat(self.cy - 0.5) - lane_dy,
+        }
+    }
+}
+
+/// A [`RayGen`] with its constants converted to a lane type once (a band's worth of packets).
+#[derive(Clone, Copy, Debug)]
+pub struct LaneRays<T: Real> {
+    s: V3<T>,
+    u: V3<T>,
+    fz: V3<T>,
+    /// Per lane: the pixel offset plus the constant part of the image-plane coordinate.
+    lane_x: T,
+    lane_y: T,
+}
+
+impl<T: Real> LaneRays<T> {
+    /// Directions of the packet whose first lane is pixel `corner`.
+    #[inline]
+    pub fn dirs(&self, corner: (f64, f64)) -> V3<T> {
+        let vx = T::splat(corner.0) + self.lane_x;
+        let vy = self.lane_y - T::splat(corner.1);
+        (self.s * vx + self.u * vy + self.fz).normalize_or_zero()
     }
 }

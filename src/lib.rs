@@ -34,7 +34,7 @@ pub mod sdf;
 pub mod shade;
 pub mod window;
 
-pub use camera::{Camera, RayGen, article_fov_y};
+pub use camera::{Camera, LaneRays, RayGen, article_fov_y};
 pub use lanes::{Real, V3, Vec3x8, f32x8, simd_level};
 pub use render::{Backend, Frame, RenderOptions, Stats, View, render, render_into};
 pub use scene::{Scene, ScriptError, load_scene, run_script};

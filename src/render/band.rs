@@ -4,9 +4,10 @@
 
 use super::packet::{Marched, PacketCtx, shade_packet};
 use super::{Prepared, Stats, View};
-use crate::camera::RayGen;
+use crate::camera::{LaneRays, RayGen};
 use crate::lanes::{Real, V3};
 use crate::march::{CONE_TILE, CONES, MarchParams, MarchResult, RayBatch, cone_starts, march, march_stream};
+use crate::sdf::RayClip;
 use glam::DVec3;
 
 /// Packet footprint in pixels for a lane type: 4×2 for eight lanes, 1×1 for one.
@@ -56,30 +57,28 @@ impl BandOut<'_> {
 /// What the tiles of a band share.
 struct BandCtx<'a, T: Real> {
     p: &'a Prepared<T>,
-    rays: &'a RayGen,
     packets: PacketCtx<'a, T>,
     /// The camera-relative eye.
     origin: DVec3,
     /// Settings for rays handed to the f32 closure.
     single: MarchParams<f32>,
-    /// Pixel offsets of a packet's lanes from its top-left pixel.
-    lane_dx: T,
-    lane_dy: T,
+    /// The camera's and the bounds' constants in the lane type, converted once per band.
+    dirs: LaneRays<T>,
+    clip: Option<RayClip<T>>,
 }
 
 impl<T: Real> BandCtx<'_, T> {
     /// The rays of the packet at `(px, py)` of `tile`: directions, and each lane's interval
     /// clipped to the scene bounds and to `[min_dist, max_dist)`, starting no earlier than where
     /// its cone stopped. Lanes whose interval is empty never march.
-    #[inline]
+    #[inline(always)]
     fn packet_rays(&self, tile: &Tile, cones: &[f64; CONES], (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
-        let (p, m) = (self.p, &self.p.scene.march);
+        let m = &self.p.scene.march;
         let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tile.x0) / CONE_TILE]);
-        let dir = self.rays.packet_dirs::<T>((px as f64, (y0 + py) as f64), self.lane_dx, self.lane_dy);
-        let (b0, b1) = if m.bounds {
-            p.bounds.ray_interval_lanes(self.origin, &dir)
-        } else {
-            (T::zero(), T::splat(f64::INFINITY))
+        let dir = self.dirs.dirs((px as f64, (y0 + py) as f64));
+        let (b0, b1) = match &self.clip {
+            Some(clip) => clip.interval(&dir),
+            None => (T::zero(), T::splat(f64::INFINITY)),
         };
         (dir, b0.max(T::splat(m.min_dist)).max(cone_start), b1.min(T::splat(m.max_dist)))
     }
@@ -102,12 +101,11 @@ pub(crate) fn render_band<T: Real>(
     let pw = packet_shape::<T>().0;
     let band = BandCtx {
         p,
-        rays,
         packets: PacketCtx::new(p, V3::splat(origin), params, view),
         origin,
         single,
-        lane_dx: T::from_lanes(|i| (i % pw) as f64),
-        lane_dy: T::from_lanes(|i| (i / pw) as f64),
+        dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
+        clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
     };
     let tile_w = CONES / 2 * CONE_TILE;
     // On the stack, made once per band and only when streaming.

@@ -70,16 +70,37 @@ impl Aabb {
     /// misses where entry ≥ exit. Tiny direction components are nudged so no 0·∞ appears.
     #[inline]
     pub fn ray_interval_lanes<T: Real>(&self, o: DVec3, d: &V3<T>) -> (T, T) {
+        self.clip_from::<T>(o).interval(d)
+    }
+    /// The box's slabs relative to `o`, in lane type `T`: for clipping many rays from one origin.
+    #[inline]
+    pub fn clip_from<T: Real>(&self, o: DVec3) -> RayClip<T> {
+        let slab = |a: usize| {
+            let bounded = self.min[a] != f64::NEG_INFINITY || self.max[a] != f64::INFINITY;
+            bounded.then(|| (T::splat(self.min[a] - o[a]), T::splat(self.max[a] - o[a])))
+        };
+        RayClip { slabs: [slab(0), slab(1), slab(2)] }
+    }
+}
+
+/// An [`Aabb`] relative to a ray origin, in a lane type (see [`Aabb::clip_from`]).
+#[derive(Clone, Copy, Debug)]
+pub struct RayClip<T: Real> {
+    /// Per axis, the slab's near and far planes relative to the origin (`None`: unbounded).
+    slabs: [Option<(T, T)>; 3],
+}
+
+impl<T: Real> RayClip<T> {
+    /// Entry and exit distances of rays with directions `d`, lane by lane.
+    #[inline]
+    pub fn interval(&self, d: &V3<T>) -> (T, T) {
         let (mut t0, mut t1) = (T::zero(), T::splat(f64::INFINITY));
         let tiny = T::splat(1e-20);
-        for a in 0..3 {
-            let (lo, hi) = (self.min[a], self.max[a]);
-            if lo == f64::NEG_INFINITY && hi == f64::INFINITY {
-                continue;
-            }
+        for (a, slab) in self.slabs.iter().enumerate() {
+            let Some((lo, hi)) = *slab else { continue };
             let da = d.get(a);
             let inv = T::one() / T::select(da.abs().lt(tiny), tiny, da);
-            let (ta, tb) = (T::splat(lo - o[a]) * inv, T::splat(hi - o[a]) * inv);
+            let (ta, tb) = (lo * inv, hi * inv);
             t0 = t0.max(ta.min(tb));
             t1 = t1.min(ta.max(tb));
         }

@@ -15,7 +15,7 @@ mod relocate;
 mod simplify;
 mod transform;
 
-pub use bounds::Aabb;
+pub use bounds::{Aabb, RayClip};
 pub use csg::Blend;
 pub use error::{MAX_PARAM, SdfError};
 pub use material::{Material, Rgb};
