@@ -33,6 +33,8 @@ pub trait Real:
     const LANES: usize;
     /// Machine epsilon of one lane (the spacing of numbers near 1).
     const EPSILON: f64;
+    /// Every lane as a [`bitmask`](Self::bitmask): bits `0..LANES` set.
+    const LANE_BITS: u32 = ((1u64 << Self::LANES) - 1) as u32;
 
     /// Every lane set to `v` (constants are stored as f64 and rounded once, here).
     fn splat(v: f64) -> Self;
@@ -82,6 +84,14 @@ pub trait Real:
     fn bitmask(m: Self::Mask) -> u32;
     /// A mask with every lane set to `v`.
     fn mask_splat(v: bool) -> Self::Mask;
+    /// The mask whose lane `i` is bit `i` of `bits` (the inverse of [`bitmask`](Self::bitmask)).
+    #[inline]
+    fn mask_from_bits(bits: u32) -> Self::Mask {
+        if bits & Self::LANE_BITS == Self::LANE_BITS {
+            return Self::mask_splat(true);
+        }
+        Self::from_lanes(|i| (bits >> i & 1) as f64).gt(Self::splat(0.5))
+    }
 
     /// Zero in every lane.
     #[inline]
@@ -494,5 +504,24 @@ impl<T: Real> Neg for V3<T> {
     #[inline]
     fn neg(self) -> Self {
         Self::new(-self.x, -self.y, -self.z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `mask_from_bits` inverts `bitmask` on every lane type, for every pattern of lanes.
+    #[test]
+    fn masks_round_trip_through_bits() {
+        fn check<T: Real>() {
+            for bits in 0..=T::LANE_BITS {
+                assert_eq!(T::bitmask(T::mask_from_bits(bits)), bits, "{} lanes", T::LANES);
+            }
+            assert_eq!(T::bitmask(T::mask_splat(true)), T::LANE_BITS);
+        }
+        check::<f32>();
+        check::<f64>();
+        check::<f32x8>();
     }
 }

@@ -8,7 +8,7 @@
 //! marched with. Refilling lanes costs scalar work every step, so the stream pays only where a
 //! packet evaluation is expensive (see the renderer's choice).
 
-use super::{LaneState, MarchParams, march};
+use super::{LaneState, MarchParams};
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
 use glam::DVec3;
@@ -62,10 +62,6 @@ pub struct StreamStats {
 /// no more than [`MarchParams::handoff`] lanes are still marching, those rays are handed back in
 /// [`StreamStats::pending`]. Refinement is left to the caller (it needs only the hit points).
 pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T>, m: &MarchParams<T>) -> StreamStats {
-    if T::LANES == 1 {
-        return march_one_by_one(f, origin, batch, m);
-    }
-    let all = if T::LANES >= 32 { u32::MAX } else { (1u32 << T::LANES) - 1 };
     let max_steps = T::splat(m.max_steps as f64);
     let mut stats = StreamStats::default();
     let mut slot = [0usize; 8];
@@ -74,14 +70,14 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
     let mut s = LaneState::new(T::zero(), T::zero(), T::mask_splat(false), m);
     let mut dir = V3::<T>::splat(DVec3::ZERO);
     loop {
-        let idle = all & !T::bitmask(s.active);
+        let idle = T::LANE_BITS & !T::bitmask(s.active);
         if idle != 0 {
             store(batch, &slot, idle & held, &s);
             held &= !idle;
             if next < batch.queued {
                 let (g, got) = refill(batch, &mut slot, idle, &mut next);
                 held |= got;
-                let fresh = T::read_lanes(&g[5]).gt(T::splat(0.5));
+                let fresh = T::mask_from_bits(got);
                 let d = V3::new(T::read_lanes(&g[0]), T::read_lanes(&g[1]), T::read_lanes(&g[2]));
                 dir = V3::select(fresh, d, dir);
                 s.restart(fresh, T::read_lanes(&g[3]), T::read_lanes(&g[4]), m);
@@ -112,25 +108,6 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
     stats
 }
 
-/// One lane: nothing to refill, so each ray is simply the article's loop, one after another.
-fn march_one_by_one<T: Real>(f: &Eval<T>, origin: &V3<T>, b: &mut RayBatch<T>, m: &MarchParams<T>) -> StreamStats {
-    let m = MarchParams { refine: false, bisect: 0, handoff: 0, ..*m };
-    let mut stats = StreamStats::default();
-    for &r in &b.queue[..b.queued] {
-        let r = r as usize;
-        let ray = |a: &[T::Elem; BATCH]| T::read_lanes(&a[r..]);
-        let dir = V3::new(ray(&b.dir[0]), ray(&b.dir[1]), ray(&b.dir[2]));
-        let res = march(f, origin, &dir, ray(&b.t), ray(&b.t1), T::mask_splat(true), &m);
-        stats.evals += res.evals;
-        res.t.write_lanes(&mut b.t[r..]);
-        res.steps.write_lanes(&mut b.steps[r..]);
-        let flag = |on: T::Mask| T::Elem::from(T::bitmask(on) as f32);
-        b.hit[r] = flag(res.hit);
-        b.exhausted[r] = flag(res.exhausted);
-    }
-    stats
-}
-
 /// Writes the outcome of the lanes in `lanes` to their rays.
 #[inline]
 fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; 8], lanes: u32, s: &LaneState<T>) {
@@ -152,11 +129,10 @@ fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; 8], lanes: u32, s: &LaneSt
 }
 
 /// Gives the next queued rays to the lanes of `idle`: their inputs gathered lane by lane
-/// (direction x, y, z, t0, t1, and 1 in the sixth row for each lane that got a ray), and the
-/// lanes that got one.
+/// (direction x, y, z, t0, t1), and the lanes that got one, as bits.
 #[inline]
-fn refill<T: Real>(b: &RayBatch<T>, slot: &mut [usize; 8], idle: u32, next: &mut usize) -> ([[T::Elem; 8]; 6], u32) {
-    let mut g = [[T::Elem::default(); 8]; 6];
+fn refill<T: Real>(b: &RayBatch<T>, slot: &mut [usize; 8], idle: u32, next: &mut usize) -> ([[T::Elem; 8]; 5], u32) {
+    let mut g = [[T::Elem::default(); 8]; 5];
     let mut got = 0;
     for i in (0..T::LANES).filter(|&i| idle >> i & 1 == 1) {
         if *next >= b.queued {
@@ -171,7 +147,6 @@ fn refill<T: Real>(b: &RayBatch<T>, slot: &mut [usize; 8], idle: u32, next: &mut
         g[2][i] = b.dir[2][r];
         g[3][i] = b.t[r];
         g[4][i] = b.t1[r];
-        g[5][i] = T::Elem::from(1.0);
     }
     (g, got)
 }

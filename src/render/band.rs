@@ -19,12 +19,6 @@ pub(crate) fn packet_shape<T: Real>() -> (usize, usize) {
     }
 }
 
-/// Every lane of `T`, as bits.
-#[inline]
-pub(crate) fn all_lanes<T: Real>() -> u32 {
-    if T::LANES >= 32 { u32::MAX } else { (1 << T::LANES) - 1 }
-}
-
 /// One band's slices of the frame's buffers, and where the band lies.
 pub(crate) struct BandOut<'a> {
     /// First row of the band in the frame.
@@ -48,7 +42,7 @@ impl BandOut<'_> {
     pub fn inside<T: Real>(&self, (px, py): (usize, usize)) -> u32 {
         let (pw, ph) = packet_shape::<T>();
         if px + pw <= self.width && py + ph <= self.rows {
-            return all_lanes::<T>();
+            return T::LANE_BITS;
         }
         (0..T::LANES).filter(|&i| px + i % pw < self.width && py + i / pw < self.rows).fold(0, |a, i| a | 1 << i)
     }
@@ -156,7 +150,8 @@ fn packet_tile<T: Real>(
     let (p, ctx) = (band.p, &band.packets);
     for corner in tile.packets::<T>(out.rows) {
         let (dir, t0, t1) = band.packet_rays(tile, cones, corner, out.y0);
-        let active = t0.lt(t1) & mask_of::<T>(out.inside::<T>(corner));
+        let valid = out.inside::<T>(corner);
+        let active = t0.lt(t1) & T::mask_from_bits(valid);
         let mut res = if T::any(active) {
             march(&p.dist, &ctx.origin, &dir, t0, t1, active, ctx.params)
         } else {
@@ -167,8 +162,8 @@ fn packet_tile<T: Real>(
         }
         stats.sdf_evals += res.evals as u64 * T::LANES as u64;
         stats.lane_slots += res.evals as u64 * T::LANES as u64;
-        let m = Marched { dir, t: res.t, hit: res.hit, steps: res.steps, exhausted: res.exhausted, refine: false };
-        shade_packet(ctx, m, corner, out, stats);
+        let (t, hit, steps, exhausted) = (res.t, res.hit, res.steps, res.exhausted);
+        shade_packet(ctx, Marched { dir, t, hit, steps, exhausted, valid, refine: false }, corner, out, stats);
     }
 }
 
@@ -208,12 +203,12 @@ fn stream_tile<T: Real>(
         finish_ray(p, b, r as usize, band.origin, &band.single, stats);
     }
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
-        shade_packet(ctx, Marched::from_batch(b, k * T::LANES), corner, out, stats);
+        let m = Marched::from_batch(b, k * T::LANES, out.inside::<T>(corner));
+        shade_packet(ctx, m, corner, out, stats);
     }
 }
 
-/// Finishes ray `r`, handed back by the stream, with the f32 closure and the steps it has left
-/// (refinement follows with its packet).
+/// Finishes ray `r`, handed back by the stream (refinement follows with its packet).
 fn finish_ray<T: Real>(
     p: &Prepared<T>,
     b: &mut RayBatch<T>,
@@ -222,35 +217,38 @@ fn finish_ray<T: Real>(
     params: &MarchParams<f32>,
     stats: &mut Stats,
 ) {
-    let Some(single) = &p.single else { return };
-    let (t, t1, taken) = (b.t[r].into(), b.t1[r].into(), b.steps[r].into());
-    let d = V3::new(b.dir[0][r].into() as f32, b.dir[1][r].into() as f32, b.dir[2][r].into() as f32);
-    let m = MarchParams {
-        max_steps: params.max_steps.saturating_sub(taken as u32).max(1),
-        refine: false,
-        bisect: 0,
-        ..*params
-    };
-    let res = march(single, &V3::<f32>::splat(origin), &d, t as f32, t1 as f32, true, &m);
-    stats.sdf_evals += res.evals as u64;
-    stats.lane_slots += res.evals as u64;
+    let dir = DVec3::new(b.dir[0][r].into(), b.dir[1][r].into(), b.dir[2][r].into());
+    let params = MarchParams { refine: false, bisect: 0, ..*params };
+    let (t, taken) = (b.t[r].into(), b.steps[r].into());
+    let Some(res) = finish_one(p, origin, dir, (t, b.t1[r].into()), taken, &params, stats) else { return };
     b.t[r] = T::Elem::from(res.t);
     b.steps[r] = T::Elem::from((taken + res.steps as f64) as f32);
     b.hit[r] = T::Elem::from(res.hit as u8 as f32);
     b.exhausted[r] = T::Elem::from(res.exhausted as u8 as f32);
 }
 
-/// A mask from bits.
-#[inline]
-fn mask_of<T: Real>(bits: u32) -> T::Mask {
-    if bits == all_lanes::<T>() {
-        return T::mask_splat(true);
-    }
-    T::from_lanes(|i| (bits >> i & 1) as f64).gt(T::splat(0.5))
+/// Marches one handed-back ray on with the f32 closure from `t.0` to `t.1`, with the steps it has
+/// left after `taken`; `None` when there is no f32 closure (no lane type hands rays back then).
+fn finish_one<T: Real>(
+    p: &Prepared<T>,
+    origin: DVec3,
+    dir: DVec3,
+    (t0, t1): (f64, f64),
+    taken: f64,
+    params: &MarchParams<f32>,
+    stats: &mut Stats,
+) -> Option<MarchResult<f32>> {
+    let single = p.single.as_ref()?;
+    let m = MarchParams { max_steps: params.max_steps.saturating_sub(taken as u32).max(1), ..*params };
+    let d = V3::new(dir.x as f32, dir.y as f32, dir.z as f32);
+    let res = march(single, &V3::<f32>::splat(origin), &d, t0 as f32, t1 as f32, true, &m);
+    stats.sdf_evals += res.evals as u64;
+    stats.lane_slots += res.evals as u64;
+    Some(res)
 }
 
-/// Finishes the lanes a packet handed back, one f32 lane at a time with the same settings and
-/// the steps they have left, and merges the outcome into the packet's result.
+/// Finishes the lanes a packet handed back, one at a time (see [`finish_one`]), and merges the
+/// outcome into the packet's result.
 fn finish_lanes<T: Real>(
     p: &Prepared<T>,
     res: &mut MarchResult<T>,
@@ -260,29 +258,20 @@ fn finish_lanes<T: Real>(
     params: &MarchParams<f32>,
     stats: &mut Stats,
 ) {
-    let Some(single) = &p.single else { return };
     let mut t: [f64; 8] = std::array::from_fn(|i| if i < T::LANES { res.t.lane(i) } else { 0.0 });
     let mut steps: [f64; 8] = std::array::from_fn(|i| if i < T::LANES { res.steps.lane(i) } else { 0.0 });
     let (mut hit, mut exhausted) = (T::bitmask(res.hit), T::bitmask(res.exhausted));
     let pending = T::bitmask(res.pending);
-    let o = V3::<f32>::splat(origin);
     for i in (0..T::LANES).filter(|&i| pending >> i & 1 == 1) {
-        let d = dir.lane(i);
-        let mut m = *params;
-        m.max_steps = m.max_steps.saturating_sub(steps[i] as u32).max(1);
-        let r =
-            march(single, &o, &V3::new(d.x as f32, d.y as f32, d.z as f32), t[i] as f32, t1.lane(i) as f32, true, &m);
-        stats.sdf_evals += r.evals as u64;
-        stats.lane_slots += r.evals as u64;
+        let Some(r) = finish_one(p, origin, dir.lane(i), (t[i], t1.lane(i)), steps[i], params, stats) else { return };
         t[i] = r.t as f64;
         steps[i] += r.steps as f64;
         hit |= (r.hit as u32) << i;
         exhausted |= (r.exhausted as u32) << i;
     }
-    let mask = |bits: u32| T::from_lanes(|i| (bits >> i & 1) as f64).gt(T::splat(0.5));
     res.t = T::from_lanes(|i| t[i]);
     res.steps = T::from_lanes(|i| steps[i]);
-    res.hit = mask(hit);
-    res.exhausted = mask(exhausted);
-    res.pending = mask(0);
+    res.hit = T::mask_from_bits(hit);
+    res.exhausted = T::mask_from_bits(exhausted);
+    res.pending = T::mask_from_bits(0);
 }

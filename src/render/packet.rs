@@ -1,7 +1,7 @@
 //! One packet of a marched tile: hits refined, normals and colour computed packet-wide for the
 //! lanes that hit, then the pixels stored with the frame's counters.
 
-use super::band::{BandOut, all_lanes, packet_shape};
+use super::band::{BandOut, packet_shape};
 use super::frame::{heat, to_byte};
 use super::{Prepared, Stats, View};
 use crate::lanes::{Real, V3};
@@ -42,19 +42,26 @@ impl<'a, T: Real> PacketCtx<'a, T> {
 
 /// A marched packet: the rays' directions and outcomes.
 pub(crate) struct Marched<T: Real> {
+    /// Ray directions.
     pub dir: V3<T>,
+    /// Where each ray stopped.
     pub t: T,
+    /// Lanes that hit.
     pub hit: T::Mask,
+    /// Steps per lane.
     pub steps: T,
+    /// Lanes that ran out of steps.
     pub exhausted: T::Mask,
+    /// Lanes inside the image, as bits.
+    pub valid: u32,
     /// Whether the hits still need refining (the stream leaves that to the shading).
     pub refine: bool,
 }
 
 impl<T: Real> Marched<T> {
-    /// The packet of `b` whose rays start at index `base`.
+    /// The packet of `b` whose rays start at index `base`, its lanes in the image `valid`.
     #[inline]
-    pub fn from_batch(b: &RayBatch<T>, base: usize) -> Self {
+    pub fn from_batch(b: &RayBatch<T>, base: usize, valid: u32) -> Self {
         let lanes = |a: &[T::Elem]| T::read_lanes(&a[base..]);
         let half = T::splat(0.5);
         Marched {
@@ -63,6 +70,7 @@ impl<T: Real> Marched<T> {
             hit: lanes(&b.hit).gt(half),
             steps: lanes(&b.steps),
             exhausted: lanes(&b.exhausted).gt(half),
+            valid,
             refine: true,
         }
     }
@@ -80,12 +88,21 @@ pub(crate) fn shade_packet<T: Real>(
     let (p, view) = (ctx.p, ctx.view);
     let march_s = &p.scene.march;
     let half = T::splat(0.5);
-    let (dir, mut t, hit) = (m.dir, m.t, m.hit);
+    let (dir, mut t, hit, valid) = (m.dir, m.t, m.hit, m.valid);
     let steps = m.steps.to_f32_lanes();
-    let exhausted = T::bitmask(m.exhausted);
-    let valid = out.inside::<T>(corner);
+    stats.rays += valid.count_ones() as u64;
+    stats.hits += (T::bitmask(hit) & valid).count_ones() as u64;
+    stats.exhausted += (T::bitmask(m.exhausted) & valid).count_ones() as u64;
+    // Rays that were not marched took no steps, so the packet's sum is the valid lanes' sum.
+    stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
     if !T::any(hit) && view != View::Steps {
-        return store_background(ctx, &steps, exhausted & valid, valid, corner, out, stats);
+        // Nothing hit: the background, infinite depth, and the steps the rays took.
+        let rgba = ctx.background_rgba.to_le_bytes();
+        return for_each_pixel::<T>(valid, corner, out.width, |idx, i| {
+            out.depth[idx] = f32::INFINITY;
+            out.steps[idx] = steps[i].min(u16::MAX as f32) as u16;
+            out.rgba[idx * 4..idx * 4 + 4].copy_from_slice(&rgba);
+        });
     }
     let mut colour = ctx.background;
     let mut nrm = V3::<T>::splat(DVec3::ZERO);
@@ -118,18 +135,14 @@ pub(crate) fn shade_packet<T: Real>(
         View::Steps => 0,
         _ => T::bitmask(shown.x.is_nan() | shown.y.is_nan() | shown.z.is_nan()) & valid,
     };
-    stats.rays += valid.count_ones() as u64;
-    stats.hits += (T::bitmask(hit) & valid).count_ones() as u64;
-    stats.exhausted += (exhausted & valid).count_ones() as u64;
     stats.nan_pixels += nan.count_ones() as u64;
-    // Rays that were not queued took no steps, so the packet's sum is the valid lanes' sum.
-    stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
     let depth = T::select(hit, t, T::splat(f64::INFINITY)).to_f32_lanes();
     // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
     let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
     let packed = (byte(shown.x) + byte(shown.y) * T::splat(256.0) + byte(shown.z) * T::splat(65536.0)).to_f32_lanes();
     let max_steps = march_s.max_steps as f64;
-    let mut put = |idx: usize, i: usize| {
+    let width = out.width;
+    for_each_pixel::<T>(valid, corner, width, |idx, i| {
         out.depth[idx] = depth[i];
         out.steps[idx] = steps[i].min(u16::MAX as f32) as u16;
         let rgba = if view == View::Steps {
@@ -141,10 +154,14 @@ pub(crate) fn shade_packet<T: Real>(
             packed[i] as u32 | 0xff00_0000
         };
         out.rgba[idx * 4..idx * 4 + 4].copy_from_slice(&rgba.to_le_bytes());
-    };
+    });
+}
+
+/// Calls `put(pixel index in the band, lane)` for the lanes of `valid` of the packet at `corner`.
+#[inline(always)]
+fn for_each_pixel<T: Real>(valid: u32, corner: (usize, usize), width: usize, mut put: impl FnMut(usize, usize)) {
     let (pw, ph) = packet_shape::<T>();
-    let width = out.width;
-    if valid == all_lanes::<T>() {
+    if valid == T::LANE_BITS {
         // The common case, a whole packet inside the image: row by row, no per-lane tests.
         for row in 0..ph {
             let first = (corner.1 + row) * width + corner.0;
@@ -156,30 +173,6 @@ pub(crate) fn shade_packet<T: Real>(
         for i in (0..T::LANES).filter(|&i| valid >> i & 1 == 1) {
             put((corner.1 + i / pw) * width + corner.0 + i % pw, i);
         }
-    }
-}
-
-/// A packet that hit nothing: the background, infinite depth, and the steps its rays took.
-#[inline]
-fn store_background<T: Real>(
-    ctx: &PacketCtx<'_, T>,
-    steps: &[f32; 8],
-    exhausted: u32,
-    valid: u32,
-    (px, py): (usize, usize),
-    out: &mut BandOut<'_>,
-    stats: &mut Stats,
-) {
-    stats.rays += valid.count_ones() as u64;
-    stats.exhausted += exhausted.count_ones() as u64;
-    stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
-    let pw = packet_shape::<T>().0;
-    let rgba = ctx.background_rgba.to_le_bytes();
-    for i in (0..T::LANES).filter(|&i| valid >> i & 1 == 1) {
-        let idx = (py + i / pw) * out.width + px + i % pw;
-        out.depth[idx] = f32::INFINITY;
-        out.steps[idx] = steps[i].min(u16::MAX as f32) as u16;
-        out.rgba[idx * 4..idx * 4 + 4].copy_from_slice(&rgba);
     }
 }
 
