@@ -13,11 +13,23 @@ use glam::DVec3;
 
 /// Side of a cone's sub-tile, pixels.
 pub const CONE_TILE: usize = 8;
-/// Cones per batch (a 32×16-pixel tile).
+/// Cones per batch: one packet evaluation marches them all.
 pub const CONES: usize = 8;
+/// Sub-tiles across a tile; a tile is `CONE_COLS × (CONES / CONE_COLS)` sub-tiles, 64×8 pixels.
+pub const CONE_COLS: usize = 8;
+/// A tile's width in pixels.
+pub const TILE_W: usize = CONE_COLS * CONE_TILE;
+/// A tile's height in pixels.
+pub const TILE_H: usize = CONES / CONE_COLS * CONE_TILE;
 
-/// Safe start distances for the 4×2 sub-tiles of the 32×16 tile whose top-left pixel is
-/// (`x0`, `y0`), index `row·4 + column`; `origin` is the camera-relative eye. Returns the
+/// Index into [`cone_starts`]' result of the sub-tile holding pixel `(dx, dy)` of a tile.
+#[inline]
+pub fn cone_index(dx: usize, dy: usize) -> usize {
+    (dy / CONE_TILE) * CONE_COLS + dx / CONE_TILE
+}
+
+/// Safe start distances for the sub-tiles of the tile whose top-left pixel is (`x0`, `y0`), in
+/// the order of [`cone_index`]; `origin` is the camera-relative eye. Returns the
 /// starts and the number of packet evaluations spent.
 pub fn cone_starts<T: Real>(
     f: &Eval<T>,
@@ -29,7 +41,7 @@ pub fn cone_starts<T: Real>(
     let mut axes = [DVec3::ZERO; CONES];
     let mut spread = [0.0; CONES];
     for (k, (axis, spread)) in axes.iter_mut().zip(spread.iter_mut()).enumerate() {
-        let (sx, sy) = ((x0 + (k % 4) * CONE_TILE) as f64, (y0 + (k / 4) * CONE_TILE) as f64);
+        let (sx, sy) = ((x0 + (k % CONE_COLS) * CONE_TILE) as f64, (y0 + (k / CONE_COLS) * CONE_TILE) as f64);
         let last = (CONE_TILE - 1) as f64;
         *axis = rays.dir(sx + last * 0.5, sy + last * 0.5);
         // 2·sin(θ/2) = |u − a| for the corner rays u (the farthest from the axis).

@@ -7,7 +7,7 @@ mod settings;
 mod state;
 mod stream;
 
-pub use cone::{CONE_TILE, CONES, cone_starts};
+pub use cone::{CONE_COLS, CONE_TILE, CONES, TILE_H, TILE_W, cone_index, cone_starts};
 pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingsError, StepCap};
 pub use stream::{BATCH, RayBatch, StreamStats, march_stream};
 

@@ -13,8 +13,8 @@ use crate::compile::Eval;
 use crate::lanes::{Real, V3};
 use glam::DVec3;
 
-/// Most rays in one batch (a 32×16-pixel tile).
-pub const BATCH: usize = 512;
+/// Most rays in one batch: a tile.
+pub const BATCH: usize = super::TILE_W * super::TILE_H;
 
 /// Rays to march, structure of arrays: inputs filled by the caller, outcomes written back.
 #[derive(Clone, Debug)]

@@ -6,7 +6,7 @@ use super::packet::{Marched, PacketCtx, shade_packet};
 use super::{Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::lanes::{Real, V3};
-use crate::march::{CONE_TILE, CONES, MarchParams, MarchResult, RayBatch, cone_starts, march, march_stream};
+use crate::march::{CONES, MarchParams, MarchResult, RayBatch, TILE_W, cone_index, cone_starts, march, march_stream};
 use crate::sdf::RayClip;
 use glam::DVec3;
 
@@ -68,7 +68,7 @@ impl<T: Real> BandCtx<'_, T> {
     #[inline(always)]
     fn packet_rays(&self, tile: &Tile, cones: &[f64; CONES], (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
         let m = &self.p.scene.march;
-        let cone_start = T::splat(cones[(py / CONE_TILE) * 4 + (px - tile.x0) / CONE_TILE]);
+        let cone_start = T::splat(cones[cone_index(px - tile.x0, py)]);
         let dir = self.dirs.dirs((px as f64, (y0 + py) as f64));
         let (b0, b1) = match &self.clip {
             Some(clip) => clip.interval(&dir),
@@ -101,10 +101,9 @@ pub(crate) fn render_band<T: Real>(
         dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
         clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
     };
-    let tile_w = CONES / 2 * CONE_TILE;
     // On the stack, made once per band and only when streaming.
     let mut batch: Option<RayBatch<T>> = None;
-    for tx in (0..out.width).step_by(tile_w) {
+    for tx in (0..out.width).step_by(TILE_W) {
         let cones = if march_s.cone {
             let (starts, evals) =
                 cone_starts(&p.dist, rays, origin, (tx, out.y0), (march_s.min_dist, march_s.max_dist));
@@ -113,7 +112,7 @@ pub(crate) fn render_band<T: Real>(
         } else {
             [march_s.min_dist; CONES]
         };
-        let tile = Tile { x0: tx, x1: (tx + tile_w).min(out.width) };
+        let tile = Tile { x0: tx, x1: (tx + TILE_W).min(out.width) };
         if p.stream {
             let batch = batch.get_or_insert_with(RayBatch::default);
             stream_tile(&band, &tile, &cones, batch, &mut out, &mut stats);
