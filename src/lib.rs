@@ -36,7 +36,7 @@ pub mod window;
 
 pub use camera::{Camera, LaneRays, RayGen, article_fov_y};
 pub use lanes::{Real, V3, Vec3x8, f32x8, simd_level};
-pub use render::{Backend, Frame, RenderOptions, Stats, View, render, render_into};
+pub use render::{Backend, Frame, Outputs, Phase, RenderOptions, Stats, View, render, render_into};
 pub use scene::{Scene, ScriptError, load_scene, run_script};
 pub use sdf::{
     Material, Sdf, SdfError, box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere,

@@ -5,14 +5,14 @@ mod common;
 
 use octomarch::march::MarchSettings;
 use octomarch::quality::{compare, render_reference};
-use octomarch::{RenderOptions, load_scene, render};
+use octomarch::{Outputs, RenderOptions, load_scene, render};
 
 const PARTS: [(&str, f64); 6] =
     [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];
 
 #[test]
 fn six_parts_with_default_settings_match_the_reference() {
-    let opts = RenderOptions::new(640, 360);
+    let opts = RenderOptions::new(640, 360).with_outputs(Outputs::ALL);
     for (name, t) in PARTS {
         let mut scene = load_scene(name, t).unwrap();
         let (min_dist, max_dist) = (scene.march.min_dist, scene.march.max_dist);
@@ -34,7 +34,7 @@ fn six_parts_with_default_settings_match_the_reference() {
 
 #[test]
 fn the_article_settings_match_the_reference_too() {
-    let opts = RenderOptions::new(320, 180);
+    let opts = RenderOptions::new(320, 180).with_outputs(Outputs::ALL);
     for (name, t) in PARTS {
         let scene = load_scene(name, t).unwrap();
         let e = compare(&render(&scene, &opts), &render_reference(&scene, &opts));
@@ -46,7 +46,7 @@ fn the_article_settings_match_the_reference_too() {
 #[test]
 fn reference_is_deterministic_and_on_the_surface() {
     let scene = load_scene("part4", 0.0).unwrap();
-    let opts = RenderOptions::new(160, 90);
+    let opts = RenderOptions::new(160, 90).with_outputs(Outputs::ALL);
     let (a, b) = (render_reference(&scene, &opts), render_reference(&scene, &opts));
     assert_eq!(a.rgba, b.rgba);
     assert_eq!(a.depth, b.depth);

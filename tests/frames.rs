@@ -5,14 +5,14 @@ mod common;
 
 use common::{hit_mismatch, psnr};
 use octomarch::render::Prepared;
-use octomarch::{Backend, Frame, RenderOptions, View, load_scene, render};
+use octomarch::{Backend, Frame, Outputs, RenderOptions, load_scene, render};
 
 const PARTS: [(&str, f64); 6] =
     [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];
 
 fn frame(scene: &str, t: f64, backend: Backend) -> Frame {
     let scene = load_scene(scene, t).expect("built-in scene loads");
-    render(&scene, &RenderOptions { width: 640, height: 360, backend, view: View::Color })
+    render(&scene, &RenderOptions::new(640, 360).with_backend(backend).with_outputs(Outputs::ALL))
 }
 
 #[test]
@@ -32,7 +32,7 @@ fn simd_frames_match_scalar_frames() {
 fn simd_frames_match_the_f64_renderer() {
     for (name, t) in PARTS {
         let scene = load_scene(name, t).unwrap();
-        let opts = RenderOptions::new(640, 360);
+        let opts = RenderOptions::new(640, 360).with_outputs(Outputs::ALL);
         let mut reference = Frame::new(640, 360);
         Prepared::<f64>::new(&scene).render_into(&opts, &mut reference);
         let simd = frame(name, t, Backend::Simd);
@@ -72,7 +72,7 @@ fn article_pictures_have_the_right_geometry() {
 #[test]
 fn moving_lights_do_not_recompile() {
     let (a, b) = (load_scene("part4", 0.0).unwrap(), load_scene("part4", 1.0).unwrap());
-    let opts = RenderOptions::new(160, 90);
+    let opts = RenderOptions::new(160, 90).with_outputs(Outputs::ALL);
     let mut p = Prepared::<octomarch::f32x8>::new(&a);
     assert!(!p.update(&b), "same tree: no recompile");
     let (mut updated, mut fresh) = (Frame::new(160, 90), Frame::new(160, 90));
@@ -89,7 +89,7 @@ fn moving_lights_do_not_recompile() {
 #[test]
 fn ray_stream_matches_packet_marching() {
     let (w, h) = (173, 61);
-    let opts = RenderOptions::new(w, h);
+    let opts = RenderOptions::new(w, h).with_outputs(Outputs::ALL);
     for &(name, _, _) in octomarch::scene::BUILTIN_SCENES {
         let scene = load_scene(name, 1.3).expect("built-in scene loads");
         let mut p = Prepared::<octomarch::f32x8>::new(&scene);
@@ -107,4 +107,51 @@ fn ray_stream_matches_packet_marching() {
         assert!(mismatch <= 0.0005 && db >= 60.0, "{name}: {:.3} % mismatch, {db:.1} dB", mismatch * 100.0);
         assert!(streamed.stats.lane_slots <= packets.stats.lane_slots, "{name}: the stream fills more lanes");
     }
+}
+
+/// Culling and per-tile pruning change no pixel that matters: every built-in scene rendered with
+/// and without them gives the same hit mask and the same picture (to rounding), at a size whose
+/// last band, tile and block are partial, and from a camera moved off the one compiled for.
+#[test]
+fn culling_and_pruning_change_nothing() {
+    let (w, h) = (173, 61);
+    let opts = RenderOptions::new(w, h).with_outputs(Outputs::ALL);
+    for &(name, _, _) in octomarch::scene::BUILTIN_SCENES {
+        let scene = load_scene(name, 1.3).expect("built-in scene loads");
+        let mut moved = scene.clone();
+        moved.camera.eye += octomarch::dvec3(0.3, -0.2, 0.1);
+        for (how, s) in [("own camera", &scene), ("moved camera", &moved)] {
+            let mut p = Prepared::<octomarch::f32x8>::new(&scene);
+            p.update(s);
+            let (mut culled, mut full) = (Frame::new(w, h), Frame::new(w, h));
+            p.render_into(&opts, &mut culled);
+            p.cull = false;
+            p.render_into(&opts, &mut full);
+            let (mismatch, db) = (hit_mismatch(&full, &culled), psnr(&full.rgba, &culled.rgba));
+            eprintln!(
+                "{name} ({how}): culled {} of {} pixels, {:.2} nodes a step against {:.2}; mismatch {:.4} %, {db:.1} dB",
+                culled.stats.culled,
+                w * h,
+                culled.stats.nodes_per_step(),
+                full.stats.nodes_per_step(),
+                mismatch * 100.0
+            );
+            assert_eq!(culled.stats.rays, full.stats.rays, "{name}: every pixel counted");
+            assert_eq!(culled.stats.hits, full.stats.hits, "{name} ({how}): hits");
+            assert!(mismatch == 0.0 && db >= 60.0, "{name} ({how}): {:.3} % mismatch, {db:.1} dB", mismatch * 100.0);
+            assert!(culled.stats.node_evals <= full.stats.node_evals, "{name}: pruning evaluates more nodes");
+        }
+    }
+}
+
+/// Depth and step buffers are written only when asked for, and the colour is the same either way.
+#[test]
+fn depth_and_steps_only_on_demand() {
+    let scene = load_scene("part6", 3.44).unwrap();
+    let colour = render(&scene, &RenderOptions::new(96, 54));
+    let all = render(&scene, &RenderOptions::new(96, 54).with_outputs(Outputs::ALL));
+    assert!(colour.depth.is_empty() && colour.steps.is_empty());
+    assert_eq!((all.depth.len(), all.steps.len()), (96 * 54, 96 * 54));
+    assert_eq!(colour.rgba, all.rgba);
+    assert_eq!(all.depth.iter().filter(|d| d.is_finite()).count() as u64, all.stats.hits);
 }

@@ -4,7 +4,7 @@
 mod common;
 
 use octomarch::quality::{compare, render_reference};
-use octomarch::{RenderOptions, load_scene, render};
+use octomarch::{Outputs, RenderOptions, load_scene, render};
 
 /// (scene, largest hit mismatch, smallest PSNR in dB, why the bound is what it is)
 const CASES: &[(&str, f64, f64, &str)] = &[
@@ -22,7 +22,7 @@ const CASES: &[(&str, f64, f64, &str)] = &[
 
 #[test]
 fn every_stress_scene_renders_cleanly_within_its_bound() {
-    let opts = RenderOptions::new(320, 180);
+    let opts = RenderOptions::new(320, 180).with_outputs(Outputs::ALL);
     for &(name, max_mismatch, min_psnr, why) in CASES {
         let path = format!("{}/scenes/stress/{name}.rhai", env!("CARGO_MANIFEST_DIR"));
         let scene = load_scene(&path, 0.0).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -53,7 +53,7 @@ fn far_scene_looks_like_the_same_scene_at_the_origin() {
     let limits = octomarch::scene::ScriptLimits::default();
     let far = octomarch::run_script(&far_src, "far", 0.0, limits).unwrap();
     let near = octomarch::run_script(&near_src, "near", 0.0, limits).unwrap();
-    let opts = RenderOptions::new(320, 180);
+    let opts = RenderOptions::new(320, 180).with_outputs(Outputs::ALL);
     let (a, b) = (render(&far, &opts), render(&near, &opts));
     let db = common::psnr(&a.rgba, &b.rgba);
     assert!(db >= 40.0, "far vs near: {db:.1} dB");

@@ -5,9 +5,11 @@
 mod distance;
 mod material;
 mod union;
+mod variants;
 
 pub use distance::{Eval, compile};
 pub use material::{MaterialEval, MaterialTable, compile_materials};
+pub use variants::{TileTree, Variant, Variants};
 
 use crate::lanes::f32x8;
 

@@ -7,7 +7,7 @@ use crate::Camera;
 use crate::compile::compile;
 use crate::lanes::{Real, V3, Vec3x8, f32x8};
 use crate::march::{EpsilonMode, NormalMode, StepCap};
-use crate::render::{Backend, Frame, Prepared, RenderOptions, View, render};
+use crate::render::{Backend, Frame, Outputs, Prepared, RenderOptions, render};
 use crate::scene::{Scene, ScriptLimits, run_script};
 use crate::sdf::simplify;
 use arbitrary::Unstructured;
@@ -156,7 +156,7 @@ pub fn march_packet(data: &[u8]) {
         assert!(frame.steps.iter().all(|&s| s as u32 <= max_steps), "steps beyond the cap ({how})");
         assert!(frame.depth.iter().all(|d| !d.is_nan()), "NaN depth ({how})");
     };
-    let opts = RenderOptions { width: 12, height: 6, backend: Backend::Scalar, view: View::Color };
+    let opts = RenderOptions::new(12, 6).with_backend(Backend::Scalar).with_outputs(Outputs::ALL);
     check(&render(&scene, &opts), "scalar");
     // Both ways of marching a SIMD tile, whichever the tree's size would pick.
     let mut simd = Prepared::<f32x8>::new(&scene);

@@ -18,7 +18,11 @@ pub struct ErrorReport {
 /// Compares `test` with `reference` (same size).
 pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
     assert_eq!((test.width, test.height), (reference.width, reference.height), "frames of different sizes");
-    let n = test.depth.len();
+    let n = (test.width * test.height) as usize;
+    assert!(
+        test.depth.len() == n && reference.depth.len() == n,
+        "comparing frames needs their depth: render with Outputs::ALL"
+    );
     let (mut mismatch, mut both, mut depth_se) = (0usize, 0usize, 0.0f64);
     for i in 0..n {
         match (test.is_hit(i), reference.is_hit(i)) {

@@ -6,7 +6,7 @@ use super::metrics::{ErrorReport, compare};
 use super::reference::render_reference;
 use crate::lanes::f32x8;
 use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
-use crate::render::{Frame, Prepared, RenderOptions};
+use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::Scene;
 use std::time::Instant;
 
@@ -98,15 +98,17 @@ pub fn sweep(
         let mut s = scene.clone();
         s.march = *settings;
         let p = Prepared::<f32x8>::new(&s);
-        p.render_into(opts, &mut frame);
+        let timed = opts.with_outputs(Outputs::COLOR);
+        p.render_into(&timed, &mut frame);
         let mut times: Vec<f64> = (0..repeats.max(1))
             .map(|_| {
                 let start = Instant::now();
-                p.render_into(opts, &mut frame);
+                p.render_into(&timed, &mut frame);
                 start.elapsed().as_secs_f64() * 1e3
             })
             .collect();
         times.sort_by(f64::total_cmp);
+        p.render_into(&opts.with_outputs(Outputs::ALL), &mut frame);
         points.push(ParetoPoint {
             settings: *settings,
             ms: times[times.len() / 2],

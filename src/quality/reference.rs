@@ -2,7 +2,7 @@
 //! a large step cap, hits bisected onto the surface, normals from a tiny f64 stencil.
 
 use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
-use crate::render::{Frame, Prepared, RenderOptions};
+use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::Scene;
 
 /// Reference march settings for a scene's own settings (its distance range is kept).
@@ -29,9 +29,11 @@ pub fn render_reference(scene: &Scene, opts: &RenderOptions) -> Frame {
     s.march = reference_settings(&scene.march);
     let mut p = Prepared::<f64>::new(&s);
     p.bisect = 48;
+    // Every ray marched on the full tree: the reference shares no culling with the fast path.
+    p.cull = false;
     let mut frame = Frame::new(opts.width, opts.height);
     let start = std::time::Instant::now();
-    p.render_into(opts, &mut frame);
+    p.render_into(&opts.with_outputs(Outputs::ALL), &mut frame);
     frame.stats.ms = start.elapsed().as_secs_f64() * 1e3;
     frame
 }

@@ -1,14 +1,21 @@
-//! One band of rows, tile by tile: the cone pre-pass, then the tile's packets generated and
-//! clipped to the scene bounds, marched — each packet on its own, or the whole tile as one ray
-//! stream ([`Prepared::stream`]) — and handed to [`packet`](super::packet) for shading.
+//! One band of rows, tile by tile: tiles and 8×8 blocks whose frustum cannot reach the scene
+//! are filled with the background; the rest get the tree pruned for their tile, the cone
+//! pre-pass, then their packets generated and clipped to the scene bounds, marched — each packet
+//! on its own, or the whole tile as one ray stream ([`Prepared::stream`]) — and handed to
+//! [`packet`](super::packet) for shading.
 
+use super::cull::FramePlanes;
 use super::packet::{Marched, PacketCtx, shade_packet};
-use super::{Prepared, Stats, View};
+use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
+use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
-use crate::march::{CONES, MarchParams, MarchResult, RayBatch, TILE_W, cone_index, cone_starts, march, march_stream};
+use crate::march::{
+    CONE_TILE, CONES, MarchParams, MarchResult, RayBatch, TILE_W, cone_index, cone_starts, march, march_stream,
+};
 use crate::sdf::RayClip;
 use glam::DVec3;
+use std::time::Instant;
 
 /// Packet footprint in pixels for a lane type: 4×2 for eight lanes, 1×1 for one.
 #[inline]
@@ -29,10 +36,10 @@ pub(crate) struct BandOut<'a> {
     pub width: usize,
     /// Colour, 4 bytes a pixel.
     pub rgba: &'a mut [u8],
-    /// Depth (∞ where nothing was hit).
-    pub depth: &'a mut [f32],
-    /// Marching steps.
-    pub steps: &'a mut [u16],
+    /// Depth (∞ where nothing was hit), when asked for.
+    pub depth: Option<&'a mut [f32]>,
+    /// Marching steps, when asked for.
+    pub steps: Option<&'a mut [u16]>,
 }
 
 impl BandOut<'_> {
@@ -46,10 +53,70 @@ impl BandOut<'_> {
         }
         (0..T::LANES).filter(|&i| px + i % pw < self.width && py + i / pw < self.rows).fold(0, |a, i| a | 1 << i)
     }
+
+    /// Fills columns `x0..x1` of every row with the background (`rgba` as a little-endian word),
+    /// infinite depth and no steps.
+    pub fn fill(&mut self, (x0, x1): (usize, usize), rgba: u32) {
+        let x1 = x1.min(self.width);
+        let px = rgba.to_le_bytes();
+        for row in 0..self.rows {
+            let (a, b) = (row * self.width + x0, row * self.width + x1);
+            for dst in self.rgba[a * 4..b * 4].chunks_exact_mut(4) {
+                dst.copy_from_slice(&px);
+            }
+            if let Some(depth) = self.depth.as_deref_mut() {
+                depth[a..b].fill(f32::INFINITY);
+            }
+            if let Some(steps) = self.steps.as_deref_mut() {
+                steps[a..b].fill(0);
+            }
+        }
+    }
+}
+
+/// Attributes wall time to phases, when asked to: each [`lap`](Self::lap) charges the time since
+/// the previous one to a phase.
+pub(crate) struct PhaseClock {
+    last: Option<Instant>,
+}
+
+impl PhaseClock {
+    /// A clock that reads the time only when `on`.
+    pub fn new(on: bool) -> Self {
+        PhaseClock { last: on.then(Instant::now) }
+    }
+    /// Charges the time since the last lap to `phase`.
+    #[inline]
+    pub fn lap(&mut self, stats: &mut Stats, phase: Phase) {
+        if let Some(last) = self.last {
+            let now = Instant::now();
+            stats.phase_ms[phase as usize] += (now - last).as_secs_f64() * 1e3;
+            self.last = Some(now);
+        }
+    }
 }
 
 /// What the tiles of a band share.
-struct BandCtx<'a, T: Real> {
+pub(crate) struct BandCtx<'a, T: Real> {
+    pub p: &'a Prepared<T>,
+    pub rays: &'a RayGen,
+    pub params: &'a MarchParams<T>,
+    pub view: View,
+    /// Frustum planes of the frame's blocks, and the tree's pruned variants (`None`: no culling).
+    pub cull: Option<(&'a FramePlanes, &'a Variants<T>)>,
+    /// Whether to time phases.
+    pub phases: bool,
+}
+
+/// The tree one tile marches, borrowed from the prepared scene or a pruned variant.
+struct Tree<'a, T: Real> {
+    dist: &'a Eval<T>,
+    single: Option<&'a Eval<f32>>,
+    nodes: u64,
+}
+
+/// What a band's tiles share once the band starts.
+struct Band<'a, T: Real> {
     p: &'a Prepared<T>,
     packets: PacketCtx<'a, T>,
     /// The camera-relative eye.
@@ -61,14 +128,14 @@ struct BandCtx<'a, T: Real> {
     clip: Option<RayClip<T>>,
 }
 
-impl<T: Real> BandCtx<'_, T> {
+impl<T: Real> Band<'_, T> {
     /// The rays of the packet at `(px, py)` of `tile`: directions, and each lane's interval
     /// clipped to the scene bounds and to `[min_dist, max_dist)`, starting no earlier than where
     /// its cone stopped. Lanes whose interval is empty never march.
     #[inline(always)]
-    fn packet_rays(&self, tile: &Tile, cones: &[f64; CONES], (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
+    fn packet_rays(&self, tile: &Tile, (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
         let m = &self.p.scene.march;
-        let cone_start = T::splat(cones[cone_index(px - tile.x0, py)]);
+        let cone_start = T::splat(tile.cones[cone_index(px - tile.x0, py)]);
         let dir = self.dirs.dirs((px as f64, (y0 + py) as f64));
         let (b0, b1) = match &self.clip {
             Some(clip) => clip.interval(&dir),
@@ -78,109 +145,156 @@ impl<T: Real> BandCtx<'_, T> {
     }
 }
 
+/// A tile's columns `x0..x1`, the blocks of it that can see the scene, and its cone starts.
+struct Tile {
+    x0: usize,
+    x1: usize,
+    /// Bit `k`: block `k` (8 pixels wide, from `x0`) can see the scene.
+    live: u32,
+    cones: [f64; CONES],
+}
+
+impl Tile {
+    /// Top-left pixels (column in the frame, row in the band) of the tile's packets in live
+    /// blocks for lane type `T`, row by row.
+    fn packets<T: Real>(&self, rows: usize) -> impl Iterator<Item = (usize, usize)> + use<T> {
+        let (x0, x1, live, (pw, ph)) = (self.x0, self.x1, self.live, packet_shape::<T>());
+        (0..rows).step_by(ph).flat_map(move |py| {
+            (x0..x1).step_by(pw).filter(move |px| live >> ((px - x0) / CONE_TILE) & 1 == 1).map(move |px| (px, py))
+        })
+    }
+}
+
 /// Renders one band (see the module comment).
-pub(crate) fn render_band<T: Real>(
-    p: &Prepared<T>,
-    rays: &RayGen,
-    params: &MarchParams<T>,
-    view: View,
-    mut out: BandOut<'_>,
-) -> Stats {
+pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -> Stats {
     let mut stats = Stats::default();
+    let mut clock = PhaseClock::new(ctx.phases);
+    let (p, rays) = (ctx.p, ctx.rays);
     let march_s = &p.scene.march;
     // Camera-relative: positions are offsets from the point the tree was compiled around.
     let origin = rays.eye - p.origin;
     let mut single = MarchParams::<f32>::new(march_s, rays.pixel_angle);
-    single.bisect = params.bisect;
+    single.bisect = ctx.params.bisect;
     let pw = packet_shape::<T>().0;
-    let band = BandCtx {
+    let band = Band {
         p,
-        packets: PacketCtx::new(p, V3::splat(origin), params, view),
+        packets: PacketCtx::new(p, V3::splat(origin), ctx.params, ctx.view),
         origin,
         single,
         dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
         clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
     };
+    let background = band.packets.background_rgba;
+    stats.rays += (out.width * out.rows) as u64;
+    let by = out.y0 / CONE_TILE;
     // On the stack, made once per band and only when streaming.
     let mut batch: Option<RayBatch<T>> = None;
     for tx in (0..out.width).step_by(TILE_W) {
-        let cones = if march_s.cone {
-            let (starts, evals) =
-                cone_starts(&p.dist, rays, origin, (tx, out.y0), (march_s.min_dist, march_s.max_dist));
-            stats.sdf_evals += evals as u64 * T::LANES as u64;
-            starts
-        } else {
-            [march_s.min_dist; CONES]
+        let mut tile = Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; CONES] };
+        let blocks = tile.x1.div_ceil(CONE_TILE) - tx / CONE_TILE;
+        let (bx0, bx1) = (tx / CONE_TILE, tx / CONE_TILE + blocks);
+        let tree = match ctx.cull {
+            None => TileTree::Full,
+            Some((planes, variants)) => {
+                if variants.visible(&planes.frustum((bx0, bx1), (by, by + 1))) {
+                    tile.live = (0..blocks)
+                        .filter(|&k| variants.visible(&planes.frustum((bx0 + k, bx0 + k + 1), (by, by + 1))))
+                        .fold(0, |a, k| a | 1 << k);
+                }
+                if tile.live == 0 {
+                    TileTree::Empty
+                } else {
+                    variants.for_frustum(&planes.frustum((bx0, bx1), (by, by + 1)))
+                }
+            }
         };
-        let tile = Tile { x0: tx, x1: (tx + TILE_W).min(out.width) };
+        if ctx.cull.is_none() {
+            tile.live = (1 << blocks) - 1;
+        }
+        if matches!(tree, TileTree::Empty) {
+            tile.live = 0;
+        }
+        // Dead blocks: the background, with no ray made.
+        clock.lap(&mut stats, Phase::Setup);
+        for k in (0..blocks).filter(|&k| tile.live >> k & 1 == 0) {
+            let x0 = tx + k * CONE_TILE;
+            out.fill((x0, x0 + CONE_TILE), background);
+            stats.culled += ((x0 + CONE_TILE).min(out.width) - x0) as u64 * out.rows as u64;
+        }
+        clock.lap(&mut stats, Phase::Stores);
+        if tile.live == 0 {
+            continue;
+        }
+        let tree = match &tree {
+            TileTree::Pruned(v) => Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64 },
+            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64 },
+        };
+        if march_s.cone {
+            let (starts, evals) =
+                cone_starts(tree.dist, rays, origin, (tx, out.y0), (march_s.min_dist, march_s.max_dist));
+            stats.sdf_evals += evals as u64 * T::LANES as u64;
+            tile.cones = starts;
+        }
+        clock.lap(&mut stats, Phase::Cone);
         if p.stream {
             let batch = batch.get_or_insert_with(RayBatch::default);
-            stream_tile(&band, &tile, &cones, batch, &mut out, &mut stats);
+            stream_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
         } else {
-            packet_tile(&band, &tile, &cones, &mut out, &mut stats);
+            packet_tile(&band, &tree, &tile, &mut out, &mut stats, &mut clock);
         }
     }
     stats
 }
 
-/// A tile's columns, `x0..x1`.
-struct Tile {
-    x0: usize,
-    x1: usize,
-}
-
-impl Tile {
-    /// Top-left pixels (column in the frame, row in the band) of the tile's packets for lane type
-    /// `T`, row by row.
-    fn packets<T: Real>(&self, rows: usize) -> impl Iterator<Item = (usize, usize)> + use<T> {
-        let (x0, x1, (pw, ph)) = (self.x0, self.x1, packet_shape::<T>());
-        (0..rows).step_by(ph).flat_map(move |py| (x0..x1).step_by(pw).map(move |px| (px, py)))
-    }
-}
-
 /// The tile packet by packet, each marched until its last lane stops (or hands it back).
 fn packet_tile<T: Real>(
-    band: &BandCtx<'_, T>,
+    band: &Band<'_, T>,
+    tree: &Tree<'_, T>,
     tile: &Tile,
-    cones: &[f64; CONES],
     out: &mut BandOut<'_>,
     stats: &mut Stats,
+    clock: &mut PhaseClock,
 ) {
-    let (p, ctx) = (band.p, &band.packets);
+    let ctx = &band.packets;
     for corner in tile.packets::<T>(out.rows) {
-        let (dir, t0, t1) = band.packet_rays(tile, cones, corner, out.y0);
+        let (dir, t0, t1) = band.packet_rays(tile, corner, out.y0);
         let valid = out.inside::<T>(corner);
         let active = t0.lt(t1) & T::mask_from_bits(valid);
+        clock.lap(stats, Phase::Setup);
         let mut res = if T::any(active) {
-            march(&p.dist, &ctx.origin, &dir, t0, t1, active, ctx.params)
+            march(tree.dist, &ctx.origin, &dir, t0, t1, active, ctx.params)
         } else {
             MarchResult::nothing(t0)
         };
         if T::any(res.pending) {
-            finish_lanes(p, &mut res, band.origin, &dir, t1, &band.single, stats);
+            finish_lanes(tree, &mut res, band.origin, &dir, t1, &band.single, stats);
         }
         stats.sdf_evals += res.evals as u64 * T::LANES as u64;
         stats.lane_slots += res.evals as u64 * T::LANES as u64;
+        stats.node_evals += res.evals as u64 * T::LANES as u64 * tree.nodes;
+        clock.lap(stats, Phase::March);
         let (t, hit, steps, exhausted) = (res.t, res.hit, res.steps, res.exhausted);
-        shade_packet(ctx, Marched { dir, t, hit, steps, exhausted, valid, refine: false }, corner, out, stats);
+        let m = Marched { dir, t, hit, steps, exhausted, valid, refine: false };
+        shade_packet(ctx, tree.dist, m, corner, out, stats, clock);
     }
 }
 
 /// The tile as one ray stream: every ray generated packet-wide into `b`, the open ones marched
 /// with lane refill, the hand-backs finished one by one, then the packets shaded.
 fn stream_tile<T: Real>(
-    band: &BandCtx<'_, T>,
+    band: &Band<'_, T>,
+    tree: &Tree<'_, T>,
     tile: &Tile,
-    cones: &[f64; CONES],
     b: &mut RayBatch<T>,
     out: &mut BandOut<'_>,
     stats: &mut Stats,
+    clock: &mut PhaseClock,
 ) {
-    let (p, ctx) = (band.p, &band.packets);
+    let ctx = &band.packets;
     b.queued = 0;
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         let base = k * T::LANES;
-        let (dir, t0, t1) = band.packet_rays(tile, cones, corner, out.y0);
+        let (dir, t0, t1) = band.packet_rays(tile, corner, out.y0);
         dir.x.write_lanes(&mut b.dir[0][base..]);
         dir.y.write_lanes(&mut b.dir[1][base..]);
         dir.z.write_lanes(&mut b.dir[2][base..]);
@@ -195,21 +309,24 @@ fn stream_tile<T: Real>(
             b.queued += 1;
         }
     }
-    let st = march_stream(&p.dist, &ctx.origin, b, ctx.params);
+    clock.lap(stats, Phase::Setup);
+    let st = march_stream(tree.dist, &ctx.origin, b, ctx.params);
     stats.sdf_evals += st.evals as u64 * T::LANES as u64;
     stats.lane_slots += st.evals as u64 * T::LANES as u64;
+    stats.node_evals += st.evals as u64 * T::LANES as u64 * tree.nodes;
     for &r in &st.pending[..st.pending_count] {
-        finish_ray(p, b, r as usize, band.origin, &band.single, stats);
+        finish_ray(tree, b, r as usize, band.origin, &band.single, stats);
     }
+    clock.lap(stats, Phase::March);
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         let m = Marched::from_batch(b, k * T::LANES, out.inside::<T>(corner));
-        shade_packet(ctx, m, corner, out, stats);
+        shade_packet(ctx, tree.dist, m, corner, out, stats, clock);
     }
 }
 
 /// Finishes ray `r`, handed back by the stream (refinement follows with its packet).
 fn finish_ray<T: Real>(
-    p: &Prepared<T>,
+    tree: &Tree<'_, T>,
     b: &mut RayBatch<T>,
     r: usize,
     origin: DVec3,
@@ -219,7 +336,7 @@ fn finish_ray<T: Real>(
     let dir = DVec3::new(b.dir[0][r].into(), b.dir[1][r].into(), b.dir[2][r].into());
     let params = MarchParams { refine: false, bisect: 0, ..*params };
     let (t, taken) = (b.t[r].into(), b.steps[r].into());
-    let Some(res) = finish_one(p, origin, dir, (t, b.t1[r].into()), taken, &params, stats) else { return };
+    let Some(res) = finish_one(tree, origin, dir, (t, b.t1[r].into()), taken, &params, stats) else { return };
     b.t[r] = T::Elem::from(res.t);
     b.steps[r] = T::Elem::from((taken + res.steps as f64) as f32);
     b.hit[r] = T::Elem::from(res.hit as u8 as f32);
@@ -229,7 +346,7 @@ fn finish_ray<T: Real>(
 /// Marches one handed-back ray on with the f32 closure from `t.0` to `t.1`, with the steps it has
 /// left after `taken`; `None` when there is no f32 closure (no lane type hands rays back then).
 fn finish_one<T: Real>(
-    p: &Prepared<T>,
+    tree: &Tree<'_, T>,
     origin: DVec3,
     dir: DVec3,
     (t0, t1): (f64, f64),
@@ -237,19 +354,20 @@ fn finish_one<T: Real>(
     params: &MarchParams<f32>,
     stats: &mut Stats,
 ) -> Option<MarchResult<f32>> {
-    let single = p.single.as_ref()?;
+    let single = tree.single?;
     let m = MarchParams { max_steps: params.max_steps.saturating_sub(taken as u32).max(1), ..*params };
     let d = V3::new(dir.x as f32, dir.y as f32, dir.z as f32);
     let res = march(single, &V3::<f32>::splat(origin), &d, t0 as f32, t1 as f32, true, &m);
     stats.sdf_evals += res.evals as u64;
     stats.lane_slots += res.evals as u64;
+    stats.node_evals += res.evals as u64 * tree.nodes;
     Some(res)
 }
 
 /// Finishes the lanes a packet handed back, one at a time (see [`finish_one`]), and merges the
 /// outcome into the packet's result.
 fn finish_lanes<T: Real>(
-    p: &Prepared<T>,
+    tree: &Tree<'_, T>,
     res: &mut MarchResult<T>,
     origin: DVec3,
     dir: &V3<T>,
@@ -262,7 +380,9 @@ fn finish_lanes<T: Real>(
     let (mut hit, mut exhausted) = (T::bitmask(res.hit), T::bitmask(res.exhausted));
     let pending = T::bitmask(res.pending);
     for i in (0..T::LANES).filter(|&i| pending >> i & 1 == 1) {
-        let Some(r) = finish_one(p, origin, dir.lane(i), (t[i], t1.lane(i)), steps[i], params, stats) else { return };
+        let Some(r) = finish_one(tree, origin, dir.lane(i), (t[i], t1.lane(i)), steps[i], params, stats) else {
+            return;
+        };
         t[i] = r.t as f64;
         steps[i] += r.steps as f64;
         hit |= (r.hit as u32) << i;

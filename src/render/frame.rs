@@ -28,10 +28,60 @@ impl View {
     }
 }
 
+/// Which buffers a render writes besides colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Outputs {
+    /// Hit distance per pixel ([`Frame::depth`]).
+    pub depth: bool,
+    /// Marching steps per pixel ([`Frame::steps`]).
+    pub steps: bool,
+}
+
+impl Outputs {
+    /// Colour only: what a picture or a window needs.
+    pub const COLOR: Outputs = Outputs { depth: false, steps: false };
+    /// Colour, depth and steps: what accuracy work needs.
+    pub const ALL: Outputs = Outputs { depth: true, steps: true };
+}
+
+/// The phases of a render that [`Stats::phase_ms`] times.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Tile culling against the scene bounds, choosing the pruned tree, generating and clipping rays.
+    Setup = 0,
+    /// The cone pre-pass.
+    Cone,
+    /// Sphere tracing, hand-backs and hit refinement.
+    March,
+    /// Normals at the hits.
+    Normals,
+    /// Materials, lights, shadows and occlusion.
+    Shading,
+    /// Writing pixels: colour bytes, depth, steps, and the background fill of culled blocks.
+    Stores,
+}
+
+impl Phase {
+    /// Every phase, in order.
+    pub const ALL: [Phase; 6] =
+        [Phase::Setup, Phase::Cone, Phase::March, Phase::Normals, Phase::Shading, Phase::Stores];
+    /// The name `bench --json` uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Setup => "setup",
+            Phase::Cone => "cone",
+            Phase::March => "march",
+            Phase::Normals => "normals",
+            Phase::Shading => "shading",
+            Phase::Stores => "stores",
+        }
+    }
+}
+
 /// Counters of one render.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Stats {
-    /// Primary rays (pixels).
+    /// Pixels rendered (culled ones included).
     pub rays: u64,
     /// Rays that hit a surface.
     pub hits: u64,
@@ -46,6 +96,15 @@ pub struct Stats {
     pub nan_pixels: u64,
     /// Rays that ran out of steps.
     pub exhausted: u64,
+    /// Tree nodes evaluated by marching steps, each lane counted: over `lane_slots` it is the
+    /// nodes a step evaluates after per-tile pruning.
+    pub node_evals: u64,
+    /// Pixels filled with the background without generating a ray (their block of pixels cannot
+    /// see the scene's bounds).
+    pub culled: u64,
+    /// Time spent in each [`Phase`] summed over threads, milliseconds (only with
+    /// [`RenderOptions::phases`](super::RenderOptions::phases)).
+    pub phase_ms: [f64; 6],
     /// Wall time of the render, milliseconds.
     pub ms: f64,
 }
@@ -60,6 +119,19 @@ impl Stats {
         self.lane_slots += o.lane_slots;
         self.nan_pixels += o.nan_pixels;
         self.exhausted += o.exhausted;
+        self.node_evals += o.node_evals;
+        self.culled += o.culled;
+        for (a, b) in self.phase_ms.iter_mut().zip(o.phase_ms) {
+            *a += b;
+        }
+    }
+    /// Nodes a marching step evaluates per lane, on average (after per-tile pruning).
+    pub fn nodes_per_step(&self) -> f64 {
+        if self.lane_slots == 0 { 0.0 } else { self.node_evals as f64 / self.lane_slots as f64 }
+    }
+    /// Distance evaluations per pixel (marching, normals, materials, shadows, occlusion).
+    pub fn evals_per_pixel(&self) -> f64 {
+        if self.rays == 0 { 0.0 } else { self.sdf_evals as f64 / self.rays as f64 }
     }
     /// Fraction of marching lane slots that did useful work.
     pub fn lane_utilization(&self) -> f64 {
@@ -80,33 +152,35 @@ pub struct Frame {
     pub height: u32,
     /// Colour, 4 bytes a pixel, row-major from the top row.
     pub rgba: Vec<u8>,
-    /// Hit distance per pixel (`f32::INFINITY` where the ray missed).
+    /// Hit distance per pixel (`f32::INFINITY` where the ray missed); empty unless the render
+    /// asked for it ([`Outputs::depth`]).
     pub depth: Vec<f32>,
-    /// Steps per pixel.
+    /// Steps per pixel; empty unless the render asked for them ([`Outputs::steps`]).
     pub steps: Vec<u16>,
     /// Counters of the render that filled it.
     pub stats: Stats,
 }
 
 impl Frame {
-    /// A black frame.
+    /// A black frame with every buffer.
     pub fn new(width: u32, height: u32) -> Frame {
         let mut f = Frame::default();
-        f.resize(width, height);
+        f.resize(width, height, Outputs::ALL);
         f
     }
-    /// Resizes the buffers (keeping their allocations when they shrink or stay).
-    pub fn resize(&mut self, width: u32, height: u32) {
+    /// Resizes the buffers (keeping their allocations when they shrink or stay); buffers not in
+    /// `outputs` become empty.
+    pub fn resize(&mut self, width: u32, height: u32, outputs: Outputs) {
         let n = width as usize * height as usize;
         self.width = width;
         self.height = height;
         self.rgba.resize(n * 4, 0);
-        self.depth.resize(n, f32::INFINITY);
-        self.steps.resize(n, 0);
+        self.depth.resize(if outputs.depth { n } else { 0 }, f32::INFINITY);
+        self.steps.resize(if outputs.steps { n } else { 0 }, 0);
     }
-    /// Whether pixel `i` was hit.
+    /// Whether pixel `i` was hit (needs the depth buffer: false without it).
     pub fn is_hit(&self, i: usize) -> bool {
-        self.depth[i].is_finite()
+        self.depth.get(i).is_some_and(|d| d.is_finite())
     }
     /// Encodes the colour buffer as a PNG into `w`.
     pub fn write_png<W: std::io::Write + std::io::Seek>(&self, w: &mut W) -> Result<(), image::ImageError> {
@@ -139,7 +213,9 @@ pub(crate) fn to_byte(v: f64) -> u8 {
 }
 
 /// Heat-map colour for a fraction in [0, 1]: black → red → yellow → white.
-pub(crate) fn heat(x: f64) -> [f64; 3] {
-    let x = x.clamp(0.0, 1.0) * 3.0;
-    [x.min(1.0), (x - 1.0).clamp(0.0, 1.0), (x - 2.0).clamp(0.0, 1.0)]
+#[inline]
+pub(crate) fn heat<T: crate::lanes::Real>(x: T) -> crate::lanes::V3<T> {
+    let (zero, one) = (T::zero(), T::one());
+    let x = x.clamp(zero, one) * T::splat(3.0);
+    crate::lanes::V3::new(x.min(one), (x - one).clamp(zero, one), (x - T::splat(2.0)).clamp(zero, one))
 }

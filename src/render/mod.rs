@@ -2,11 +2,12 @@
 //! 4×2-pixel packets (or single pixels for the scalar backend) marched and shaded.
 
 mod band;
+mod cull;
 mod frame;
 mod packet;
 mod prepared;
 
-pub use frame::{Frame, Stats, View};
+pub use frame::{Frame, Outputs, Phase, Stats, View};
 pub use prepared::Prepared;
 
 use crate::lanes::f32x8;
@@ -50,12 +51,36 @@ pub struct RenderOptions {
     pub backend: Backend,
     /// What the colour buffer shows.
     pub view: View,
+    /// Which buffers besides colour are written (depth and step counts cost stores per pixel).
+    pub outputs: Outputs,
+    /// Whether to time the phases of the render into [`Stats::phase_ms`] (costs a clock read per
+    /// phase per tile and per shaded packet: for profiling runs, not for timed frames).
+    pub phases: bool,
 }
 
 impl RenderOptions {
-    /// Colour view with the SIMD backend.
+    /// Colour view with the SIMD backend, colour buffer only.
     pub fn new(width: u32, height: u32) -> Self {
-        RenderOptions { width, height, backend: Backend::Simd, view: View::Color }
+        RenderOptions {
+            width,
+            height,
+            backend: Backend::Simd,
+            view: View::Color,
+            outputs: Outputs::COLOR,
+            phases: false,
+        }
+    }
+    /// The same options with another backend.
+    pub fn with_backend(self, backend: Backend) -> Self {
+        RenderOptions { backend, ..self }
+    }
+    /// The same options with another view.
+    pub fn with_view(self, view: View) -> Self {
+        RenderOptions { view, ..self }
+    }
+    /// The same options writing the depth and step buffers too.
+    pub fn with_outputs(self, outputs: Outputs) -> Self {
+        RenderOptions { outputs, ..self }
     }
 }
 

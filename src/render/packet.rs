@@ -1,9 +1,10 @@
 //! One packet of a marched tile: hits refined, normals and colour computed packet-wide for the
 //! lanes that hit, then the pixels stored with the frame's counters.
 
-use super::band::{BandOut, packet_shape};
+use super::band::{BandOut, PhaseClock, packet_shape};
 use super::frame::{heat, to_byte};
-use super::{Prepared, Stats, View};
+use super::{Phase, Prepared, Stats, View};
+use crate::compile::Eval;
 use crate::lanes::{Real, V3};
 use crate::march::{MarchParams, RayBatch, refine_hits};
 use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
@@ -21,7 +22,7 @@ pub(crate) struct PacketCtx<'a, T: Real> {
     normals: bool,
     background: V3<T>,
     /// The background as an RGBA8 pixel (little-endian u32).
-    background_rgba: u32,
+    pub background_rgba: u32,
 }
 
 impl<'a, T: Real> PacketCtx<'a, T> {
@@ -76,102 +77,98 @@ impl<T: Real> Marched<T> {
     }
 }
 
-/// The packet `m` whose top-left pixel is `corner`.
+/// The packet `m` whose top-left pixel is `corner`, marched with `dist` (the tile's tree: hits
+/// are refined and normals taken with it; shadows and occlusion leave the tile and use the full
+/// tree).
 #[inline]
 pub(crate) fn shade_packet<T: Real>(
     ctx: &PacketCtx<'_, T>,
+    dist: &Eval<T>,
     m: Marched<T>,
     corner: (usize, usize),
     out: &mut BandOut<'_>,
     stats: &mut Stats,
+    clock: &mut PhaseClock,
 ) {
     let (p, view) = (ctx.p, ctx.view);
     let march_s = &p.scene.march;
     let half = T::splat(0.5);
     let (dir, mut t, hit, valid) = (m.dir, m.t, m.hit, m.valid);
-    let steps = m.steps.to_f32_lanes();
-    stats.rays += valid.count_ones() as u64;
-    stats.hits += (T::bitmask(hit) & valid).count_ones() as u64;
+    let hits = T::bitmask(hit) & valid;
+    stats.hits += hits.count_ones() as u64;
     stats.exhausted += (T::bitmask(m.exhausted) & valid).count_ones() as u64;
     // Rays that were not marched took no steps, so the packet's sum is the valid lanes' sum.
+    let steps = m.steps.to_f32_lanes();
     stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
-    if !T::any(hit) && view != View::Steps {
-        // Nothing hit: the background, infinite depth, and the steps the rays took.
-        let rgba = ctx.background_rgba.to_le_bytes();
-        return for_each_pixel::<T>(valid, corner, out.width, |idx, i| {
-            out.depth[idx] = f32::INFINITY;
-            out.steps[idx] = steps[i].min(u16::MAX as f32) as u16;
-            out.rgba[idx * 4..idx * 4 + 4].copy_from_slice(&rgba);
-        });
-    }
-    let mut colour = ctx.background;
-    let mut nrm = V3::<T>::splat(DVec3::ZERO);
-    if T::any(hit) {
+    let mut shown = ctx.background;
+    if hits != 0 {
         if m.refine && (ctx.params.refine || ctx.params.bisect > 0) {
-            let evals = refine_hits(&p.dist, &ctx.origin, &dir, &mut t, hit, ctx.params);
+            let evals = refine_hits(dist, &ctx.origin, &dir, &mut t, hit, ctx.params);
             stats.sdf_evals += evals as u64 * T::LANES as u64;
+            clock.lap(stats, Phase::March);
         }
         let pos = ctx.origin + dir * t;
+        let mut nrm = V3::<T>::splat(DVec3::ZERO);
         if ctx.normals {
-            let (n, e) = normal(&p.dist, pos, march_s.normal_epsilon, march_s.normals);
+            let (n, e) = normal(dist, pos, march_s.normal_epsilon, march_s.normals);
             nrm = n;
             stats.sdf_evals += e as u64 * T::LANES as u64;
+            clock.lap(stats, Phase::Normals);
         }
-        if view == View::Color {
-            let shaded = shade(p, pos, nrm, ctx.origin, hit, stats);
-            colour = V3::select(hit, shaded, colour);
-        }
+        shown = match view {
+            View::Color => V3::select(hit, shade(p, pos, nrm, ctx.origin, hit, stats), shown),
+            View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, shown),
+            View::Depth => {
+                let g = T::one() - t * T::splat(1.0 / march_s.max_dist);
+                V3::select(hit, V3::new(g, g, g), shown)
+            }
+            View::Steps => shown,
+        };
+        let nan = shown.x.is_nan() | shown.y.is_nan() | shown.z.is_nan();
+        stats.nan_pixels += (T::bitmask(nan) & valid).count_ones() as u64;
+        shown = V3::select(nan, ctx.background, shown);
+        clock.lap(stats, Phase::Shading);
     }
-    // Everything per lane is computed packet-wide first, counters included; the loop only stores.
-    let shown = match view {
-        View::Color | View::Steps => colour,
-        View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, colour),
-        View::Depth => {
-            let g = T::one() - t * T::splat(1.0 / march_s.max_dist);
-            V3::select(hit, V3::new(g, g, g), colour)
-        }
-    };
-    let nan = match view {
-        View::Steps => 0,
-        _ => T::bitmask(shown.x.is_nan() | shown.y.is_nan() | shown.z.is_nan()) & valid,
-    };
-    stats.nan_pixels += nan.count_ones() as u64;
-    let depth = T::select(hit, t, T::splat(f64::INFINITY)).to_f32_lanes();
+    if view == View::Steps {
+        shown = heat(m.steps * T::splat(1.0 / march_s.max_steps as f64));
+    }
     // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
     let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
     let packed = (byte(shown.x) + byte(shown.y) * T::splat(256.0) + byte(shown.z) * T::splat(65536.0)).to_f32_lanes();
-    let max_steps = march_s.max_steps as f64;
-    let width = out.width;
-    for_each_pixel::<T>(valid, corner, width, |idx, i| {
-        out.depth[idx] = depth[i];
-        out.steps[idx] = steps[i].min(u16::MAX as f32) as u16;
-        let rgba = if view == View::Steps {
-            let [r, g, b] = heat(steps[i] as f64 / max_steps).map(to_byte);
-            u32::from_le_bytes([r, g, b, 255])
-        } else if nan >> i & 1 == 1 {
-            ctx.background_rgba
-        } else {
-            packed[i] as u32 | 0xff00_0000
-        };
-        out.rgba[idx * 4..idx * 4 + 4].copy_from_slice(&rgba.to_le_bytes());
-    });
+    let rgba = packed.map(|v| v as u32 | 0xff00_0000);
+    store_rows::<T, u8, 4>(out.rgba, valid, corner, out.width, |i| rgba[i].to_le_bytes());
+    if let Some(depth) = out.depth.as_deref_mut() {
+        let d = T::select(hit, t, T::splat(f64::INFINITY)).to_f32_lanes();
+        store_rows::<T, f32, 1>(depth, valid, corner, out.width, |i| [d[i]]);
+    }
+    if let Some(out_steps) = out.steps.as_deref_mut() {
+        store_rows::<T, u16, 1>(out_steps, valid, corner, out.width, |i| [steps[i].min(u16::MAX as f32) as u16]);
+    }
+    clock.lap(stats, Phase::Stores);
 }
 
-/// Calls `put(pixel index in the band, lane)` for the lanes of `valid` of the packet at `corner`.
+/// Stores the packet at `corner` into a buffer of `N` elements a pixel: whole packet rows as one
+/// slice copy each; lane by lane only for packets cut by the image's edge.
 #[inline(always)]
-fn for_each_pixel<T: Real>(valid: u32, corner: (usize, usize), width: usize, mut put: impl FnMut(usize, usize)) {
+fn store_rows<T: Real, E: Copy, const N: usize>(
+    buf: &mut [E],
+    valid: u32,
+    corner: (usize, usize),
+    width: usize,
+    lane: impl Fn(usize) -> [E; N],
+) {
     let (pw, ph) = packet_shape::<T>();
     if valid == T::LANE_BITS {
-        // The common case, a whole packet inside the image: row by row, no per-lane tests.
         for row in 0..ph {
-            let first = (corner.1 + row) * width + corner.0;
-            for col in 0..pw {
-                put(first + col, row * pw + col);
+            let first = ((corner.1 + row) * width + corner.0) * N;
+            for (col, dst) in buf[first..first + pw * N].chunks_exact_mut(N).enumerate() {
+                dst.copy_from_slice(&lane(row * pw + col));
             }
         }
     } else {
         for i in (0..T::LANES).filter(|&i| valid >> i & 1 == 1) {
-            put((corner.1 + i / pw) * width + corner.0 + i % pw, i);
+            let first = ((corner.1 + i / pw) * width + corner.0 + i % pw) * N;
+            buf[first..first + N].copy_from_slice(&lane(i));
         }
     }
 }

@@ -1,15 +1,17 @@
 //! A scene compiled for one lane type: closures, material table, bounds, lighting.
 
-use super::band::{BandOut, render_band};
+use super::band::{BandCtx, BandOut, render_band};
+use super::cull::FramePlanes;
 use super::{Frame, RenderOptions, Stats};
-use crate::compile::{Eval, MaterialEval, MaterialTable, compile, compile_materials};
+use crate::compile::{Eval, MaterialEval, MaterialTable, Variants, compile, compile_materials};
 use crate::lanes::Real;
-use crate::march::MarchParams;
+use crate::march::{MarchParams, StepCap};
 use crate::scene::Scene;
-use crate::sdf::{Aabb, relocate, simplify};
+use crate::sdf::{Aabb, Sdf, relocate, simplify};
 use crate::shade::Lighting;
 use glam::DVec3;
 use rayon::prelude::*;
+use std::sync::{Arc, Mutex, PoisonError};
 
 /// Rows per band, the unit of work rayon distributes: one row of tiles (a multiple of the
 /// packet height). Eight rows make 45 bands at 360 lines, enough for two threads to end
@@ -43,6 +45,15 @@ pub struct Prepared<T: Real> {
     /// by packet: chosen when the tree is large enough that a packet evaluation costs more than
     /// the scalar work of refilling lanes (see [`STREAM_MIN_NODES`]).
     pub stream: bool,
+    /// Whether tiles and blocks that cannot see the scene are filled without rays, and tiles
+    /// march the tree pruned for them (off for the reference, which marches everything).
+    pub cull: bool,
+    /// Nodes of the compiled tree.
+    pub nodes: usize,
+    /// The compiled tree (simplified, camera-relative).
+    tree: Sdf,
+    /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
+    culling: Mutex<(Option<Arc<Variants<T>>>, FramePlanes)>,
 }
 
 /// Smallest tree (nodes after simplification) marched as ray streams. Measured on the 2-core
@@ -77,7 +88,24 @@ impl<T: Real> Prepared<T> {
             bisect: 0,
             single: (T::LANES > 1).then(|| compile::<f32>(&tree)),
             stream: T::LANES > 1 && tree.node_count() >= STREAM_MIN_NODES,
+            cull: true,
+            nodes: tree.node_count(),
+            tree,
+            culling: Mutex::new((None, FramePlanes::default())),
         }
+    }
+
+    /// How far outside a surface the march may stop or look (hit threshold at `max_dist`, the
+    /// normal's offsets, the step cap's pixel footprint, f32 rounding of ray points), rounded up
+    /// to a power of two so that nearby frame sizes share pruned variants.
+    fn slack(&self, pixel_angle: f64) -> f64 {
+        let m = &self.scene.march;
+        let (abs, rel) = m.epsilon_terms(pixel_angle);
+        let far = m.max_dist;
+        let eps = (abs + rel * far).max(8.0 * f32::EPSILON as f64 * far);
+        let cap = if m.step_cap == StepCap::Best { pixel_angle * far } else { 0.0 };
+        let raw = eps + 2.0 * m.normal_epsilon + cap + 1e-5 * far + 1e-6;
+        2f64.powi(raw.log2().ceil() as i32)
     }
 
     /// Takes `scene` with as little work as possible: when its tree, materials and march
@@ -98,31 +126,51 @@ impl<T: Real> Prepared<T> {
             l.pos -= self.origin;
         }
         self.lighting = lighting;
+        // Pruned variants stay valid: they depend on the tree, not on the camera.
         self.scene.camera = scene.camera;
         self.scene.background = scene.background;
         self.scene.lighting = scene.lighting.clone();
         false
     }
 
-    /// Renders into `frame` (resized to the options' size) on the current rayon pool.
+    /// Renders into `frame` (resized to the options' size, with the options' buffers) on the
+    /// current rayon pool.
     pub fn render_into(&self, opts: &RenderOptions, frame: &mut Frame) {
         let (w, h) = (opts.width as usize, opts.height as usize);
-        frame.resize(opts.width, opts.height);
+        frame.resize(opts.width, opts.height, opts.outputs);
         let rays = self.scene.camera.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
         // A packet with one lane left hands it back: one f32 step costs less than an eight-wide one.
         params.handoff = if self.single.is_some() { 1 } else { 0 };
+        let mut culling = self.culling.lock().unwrap_or_else(PoisonError::into_inner);
+        let (variants, planes) = &mut *culling;
+        if self.cull {
+            let slack = self.slack(rays.pixel_angle);
+            if variants.as_ref().is_none_or(|v| v.slack() != slack) {
+                *variants = Some(Arc::new(Variants::new(&self.tree, slack)));
+            }
+            let eye = rays.eye - self.origin;
+            planes.refill(&rays, eye, (w, h), self.scene.march.max_dist, slack);
+        }
+        let ctx = BandCtx {
+            p: self,
+            rays: &rays,
+            params: &params,
+            view: opts.view,
+            cull: variants.as_deref().filter(|_| self.cull).map(|v| (&*planes, v)),
+            phases: opts.phases,
+        };
+        let bands = h.div_ceil(BAND_ROWS);
         let stats = frame
             .rgba
             .par_chunks_mut(w * 4 * BAND_ROWS)
-            .zip(frame.depth.par_chunks_mut(w * BAND_ROWS))
-            .zip(frame.steps.par_chunks_mut(w * BAND_ROWS))
+            .zip(optional_bands(&mut frame.depth, w * BAND_ROWS, bands))
+            .zip(optional_bands(&mut frame.steps, w * BAND_ROWS, bands))
             .enumerate()
             .map(|(band, ((rgba, depth), steps))| {
                 let y0 = band * BAND_ROWS;
-                let out = BandOut { y0, rows: BAND_ROWS.min(h - y0), width: w, rgba, depth, steps };
-                render_band(self, &rays, &params, opts.view, out)
+                render_band(&ctx, BandOut { y0, rows: BAND_ROWS.min(h - y0), width: w, rgba, depth, steps })
             })
             .reduce(Stats::default, |mut a, b| {
                 a.add(&b);
@@ -130,4 +178,20 @@ impl<T: Real> Prepared<T> {
             });
         frame.stats = stats;
     }
+
+    /// Pruned tree variants compiled so far (for statistics).
+    pub fn variants_compiled(&self) -> usize {
+        let culling = self.culling.lock().unwrap_or_else(PoisonError::into_inner);
+        culling.0.as_ref().map_or(0, |v| v.compiled())
+    }
+}
+
+/// `bands` chunks of `buf`, or as many `None`s when the buffer was not asked for (it is empty).
+fn optional_bands<E: Send>(
+    buf: &mut [E],
+    chunk: usize,
+    bands: usize,
+) -> impl IndexedParallelIterator<Item = Option<&mut [E]>> {
+    let present = if buf.is_empty() { 0 } else { bands };
+    buf.par_chunks_mut(chunk.max(1)).map(Some).chain((present..bands).into_par_iter().map(|_| None))
 }

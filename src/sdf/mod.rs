@@ -6,8 +6,10 @@
 
 mod bounds;
 mod csg;
+mod cull;
 mod domain;
 mod error;
+mod frustum;
 mod material;
 mod primitives;
 mod prune;
@@ -17,7 +19,9 @@ mod transform;
 
 pub use bounds::{Aabb, RayClip};
 pub use csg::Blend;
+pub use cull::{CullTree, Dropped, MAX_PRUNABLE};
 pub use error::{MAX_PARAM, SdfError};
+pub use frustum::{Frustum, Plane};
 pub use material::{Material, Rgb};
 pub use primitives::{box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere, torus};
 pub use prune::{PruneBox, prune_box};

@@ -245,7 +245,7 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
             continue;
         }
         let (rw, rh) = (((ww as f64 * v.scale).round() as u32).max(1), ((wh as f64 * v.scale).round() as u32).max(1));
-        let ropts = RenderOptions { width: rw, height: rh, backend: v.backend, view: VIEWS[v.view] };
+        let ropts = RenderOptions::new(rw, rh).with_backend(v.backend).with_view(VIEWS[v.view]);
         let camera = v.orbit.camera(&scene.camera);
         let start = Instant::now();
         match v.backend {

@@ -132,6 +132,7 @@ pub fn psnr(a: &[u8], b: &[u8]) -> f64 {
 
 /// Fraction of pixels hit in one frame and not the other.
 pub fn hit_mismatch(a: &Frame, b: &Frame) -> f64 {
-    let n = a.depth.len();
+    let n = (a.width * a.height) as usize;
+    assert_eq!(a.depth.len(), n, "hit masks need the depth buffer");
     (0..n).filter(|&i| a.is_hit(i) != b.is_hit(i)).count() as f64 / n as f64
 }

@@ -75,6 +75,10 @@ pub struct BenchArgs {
     /// Frames per backend.
     #[arg(long, default_value_t = 7)]
     pub frames: usize,
+    /// Configurations to time, comma-separated: scalar (one thread), simd1 (SIMD, one thread),
+    /// simd (SIMD, every core), fill (filling the colour buffer, one thread: the floor).
+    #[arg(long, default_value = "scalar,simd1,simd,fill")]
+    pub backends: String,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

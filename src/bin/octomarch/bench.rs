@@ -1,11 +1,13 @@
-//! `octomarch bench`: scalar on one thread, SIMD on one thread and SIMD on every core, alternated
-//! frame by frame so that machine noise hits all three alike.
+//! `octomarch bench`: scalar on one thread, SIMD on one thread, SIMD on every core and a plain
+//! fill of the colour buffer, alternated frame by frame so that machine noise hits all alike;
+//! then one profiled frame of each renderer for its time by phase.
 
 use crate::Failure;
 use crate::args::{BenchArgs, check_time, parse_size, pool};
 use octomarch::render::Prepared;
-use octomarch::{Frame, RenderOptions, f32x8, load_scene};
-use serde_json::json;
+use octomarch::{Frame, Phase, RenderOptions, Stats, f32x8, load_scene};
+use serde_json::{Value, json};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 fn median(v: &mut [f64]) -> f64 {
@@ -14,33 +16,103 @@ fn median(v: &mut [f64]) -> f64 {
     if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
 }
 
+/// One timed configuration.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Config {
+    Scalar,
+    Simd1,
+    Simd,
+    Fill,
+}
+
+impl Config {
+    fn parse(list: &str) -> Result<Vec<Config>, Failure> {
+        let mut out = Vec::new();
+        for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let c = match name {
+                "scalar" => Config::Scalar,
+                "simd1" => Config::Simd1,
+                "simd" => Config::Simd,
+                "fill" => Config::Fill,
+                _ => {
+                    return Err(Failure::input(format!(
+                        "--backends: expected scalar, simd1, simd or fill (comma-separated), got '{name}'"
+                    )));
+                }
+            };
+            if !out.contains(&c) {
+                out.push(c);
+            }
+        }
+        if out.is_empty() {
+            return Err(Failure::input("--backends: name at least one of scalar, simd1, simd, fill"));
+        }
+        Ok(out)
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Config::Scalar => "scalar",
+            Config::Simd1 | Config::Simd => "simd",
+            Config::Fill => "fill",
+        }
+    }
+}
+
+/// Phase times of one profiled frame (thread-milliseconds) and the counters that explain them.
+fn profile(stats: &Stats, ms: f64) -> Value {
+    let phases: serde_json::Map<String, Value> =
+        Phase::ALL.iter().map(|&p| (p.name().to_string(), json!(stats.phase_ms[p as usize]))).collect();
+    json!({
+        "phases_ms": phases, "profiled_frame_ms": ms,
+        "evals_per_pixel": stats.evals_per_pixel(), "nodes_per_step": stats.nodes_per_step(),
+        "steps_per_ray": stats.steps_per_ray(), "lane_utilization": stats.lane_utilization(),
+        "culled_fraction": stats.culled as f64 / stats.rays.max(1) as f64,
+        "hit_fraction": stats.hits as f64 / stats.rays.max(1) as f64,
+    })
+}
+
 pub fn run(a: BenchArgs) -> Result<(), Failure> {
     let (w, h) = parse_size(&a.scene.size)?;
     let t = check_time(a.scene.time)?;
     if a.frames == 0 || a.frames > 10_000 {
         return Err(Failure::input(format!("--frames: expected 1..=10000, got {}", a.frames)));
     }
+    let configs = Config::parse(&a.backends)?;
     let scene = load_scene(&a.scene.scene, t)?;
     let one = pool(1)?;
     let all = pool(0)?;
     let opts = RenderOptions::new(w, h);
-    let scalar = Prepared::<f32>::new(&scene);
+    let scalar = configs.contains(&Config::Scalar).then(|| Prepared::<f32>::new(&scene));
     let simd = Prepared::<f32x8>::new(&scene);
     let mut frame = Frame::new(w, h);
-    let names = [("scalar", 1), ("simd", 1), ("simd", all.current_num_threads())];
-    let mut times: [Vec<f64>; 3] = Default::default();
+    let mut fill_buf = vec![0u8; w as usize * h as usize * 4];
+    let background = scene.background.to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8);
+    let threads = |c: Config| if c == Config::Simd { all.current_num_threads() } else { 1 };
+    let mut render = |c: Config, opts: &RenderOptions, frame: &mut Frame| match c {
+        Config::Scalar => one.install(|| scalar.as_ref().map(|p| p.render_into(opts, frame))).unwrap_or(()),
+        Config::Simd1 => one.install(|| simd.render_into(opts, frame)),
+        Config::Simd => all.install(|| simd.render_into(opts, frame)),
+        Config::Fill => {
+            let px = [background[0], background[1], background[2], 255];
+            for dst in fill_buf.chunks_exact_mut(4) {
+                dst.copy_from_slice(&px);
+            }
+            std::hint::black_box(&fill_buf);
+        }
+    };
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); configs.len()];
     // On a VM a vCPU left idle comes back slowly: a multi-threaded frame right after a single-
     // threaded one measured 8–22 ms against 7 ms back to back. A spinning thread keeps the other
     // cores busy while single-threaded frames run (it shares no execution units with them: one
     // thread per core here), so every backend is timed on equally awake cores.
-    let keep_awake = std::sync::atomic::AtomicBool::new(false);
-    let stop = std::sync::atomic::AtomicBool::new(false);
+    let keep_awake = AtomicBool::new(false);
+    let stop = AtomicBool::new(false);
     let spare = all.current_num_threads().saturating_sub(1);
-    std::thread::scope(|scope| -> Result<(), Failure> {
+    std::thread::scope(|scope| {
         for _ in 0..spare {
             scope.spawn(|| {
-                while !stop.load(std::sync::atomic::Ordering::Relaxed) {
-                    if !keep_awake.load(std::sync::atomic::Ordering::Relaxed) {
+                while !stop.load(Ordering::Relaxed) {
+                    if !keep_awake.load(Ordering::Relaxed) {
                         std::thread::sleep(std::time::Duration::from_micros(200));
                     }
                     // Yield rather than spin: should the scheduler put this thread beside a worker,
@@ -49,52 +121,71 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
                 }
             });
         }
-        // Round 0 warms up; then the backends alternate, round by round.
+        // Round 0 warms up; then the configurations alternate, round by round.
         for round in 0..=a.frames {
-            for (k, _) in names.iter().enumerate() {
-                let mut go = || match k {
-                    0 => one.install(|| scalar.render_into(&opts, &mut frame)),
-                    1 => one.install(|| simd.render_into(&opts, &mut frame)),
-                    _ => all.install(|| simd.render_into(&opts, &mut frame)),
-                };
-                // Each timed frame follows an untimed one of the same backend (warm caches, and the
-                // pool's workers awake).
-                keep_awake.store(k < 2, std::sync::atomic::Ordering::Relaxed);
-                go();
+            for (k, &c) in configs.iter().enumerate() {
+                // Each timed frame follows an untimed one of the same configuration (warm caches,
+                // and the pool's workers awake).
+                keep_awake.store(threads(c) == 1, Ordering::Relaxed);
+                render(c, &opts, &mut frame);
                 let start = Instant::now();
-                go();
-                let ms = start.elapsed().as_secs_f64() * 1e3;
+                render(c, &opts, &mut frame);
                 if round > 0 {
-                    times[k].push(ms);
+                    times[k].push(start.elapsed().as_secs_f64() * 1e3);
                 }
             }
             eprint!("\rbench {}: frame {round}/{}", a.scene.scene, a.frames);
         }
-        stop.store(true, std::sync::atomic::Ordering::Relaxed);
-        Ok(())
-    })?;
+        stop.store(true, Ordering::Relaxed);
+    });
     eprintln!();
     let mut results = Vec::new();
-    let mut medians = [0.0; 3];
-    for (k, (backend, threads)) in names.iter().enumerate() {
+    let mut medians = vec![0.0; configs.len()];
+    let profiled = RenderOptions { phases: true, ..opts };
+    for (k, &c) in configs.iter().enumerate() {
         let min = times[k].iter().copied().fold(f64::INFINITY, f64::min);
+        let max = times[k].iter().copied().fold(0.0, f64::max);
         medians[k] = median(&mut times[k]);
-        results.push(json!({"backend": backend, "threads": threads, "ms_median": medians[k], "ms_min": min}));
-        eprintln!(
-            "  {backend:6} {threads:2} thread(s): median {:8.2} ms, min {:8.2} ms, {:7.2} Mrays/s",
-            medians[k],
-            min,
-            (w as f64 * h as f64) / medians[k] / 1e3
+        let mut r =
+            json!({"backend": c.name(), "threads": threads(c), "ms_median": medians[k], "ms_min": min, "ms_max": max});
+        eprint!(
+            "  {:6} {:2} thread(s): median {:8.2} ms, min {min:8.2}, max {max:8.2}",
+            c.name(),
+            threads(c),
+            medians[k]
         );
+        if c != Config::Fill {
+            let start = Instant::now();
+            render(c, &profiled, &mut frame);
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            r["profile"] = profile(&frame.stats, ms);
+            let s = &frame.stats;
+            eprint!(", {:6.2} Mrays/s; phases (thread-ms):", (w as f64 * h as f64) / medians[k] / 1e3);
+            for p in Phase::ALL {
+                eprint!(" {} {:.2}", p.name(), s.phase_ms[p as usize]);
+            }
+            eprint!("; {:.2} evals/px, {:.1} nodes/step", s.evals_per_pixel(), s.nodes_per_step());
+        }
+        eprintln!();
+        results.push(r);
     }
-    let simd_speedup = medians[0] / medians[1];
-    let thread_scaling = medians[1] / medians[2];
-    eprintln!("  simd_speedup {simd_speedup:.2}x, thread_scaling {thread_scaling:.2}x ({})", octomarch::simd_level());
+    let ms = |c: Config| configs.iter().position(|&x| x == c).map(|k| medians[k]);
+    let ratio = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| a / b);
+    let simd_speedup = ratio(ms(Config::Scalar), ms(Config::Simd1));
+    let thread_scaling = ratio(ms(Config::Simd1), ms(Config::Simd));
+    let vs_fill = ratio(ms(Config::Simd), ms(Config::Fill));
+    for (name, v) in [("simd_speedup", simd_speedup), ("thread_scaling", thread_scaling), ("frame_vs_fill", vs_fill)] {
+        if let Some(v) = v {
+            eprint!("  {name} {v:.2}x");
+        }
+    }
+    eprintln!(" ({})", octomarch::simd_level());
     if a.json {
         let v = json!({
             "scene": a.scene.scene, "width": w, "height": h, "time": t, "frames": a.frames,
             "results": results, "simd_speedup": simd_speedup, "thread_scaling": thread_scaling,
-            "simd": octomarch::simd_level(), "steps_per_ray": frame.stats.steps_per_ray(),
+            "frame_vs_fill": vs_fill, "simd": octomarch::simd_level(),
+            "steps_per_ray": frame.stats.steps_per_ray(), "variants_compiled": simd.variants_compiled(),
         });
         println!("{v}");
     }

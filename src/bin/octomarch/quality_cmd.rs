@@ -5,7 +5,7 @@ use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool
 use crate::render_cmd::write_png;
 use octomarch::march::MarchSettings;
 use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, sweep};
-use octomarch::{RenderOptions, load_scene, render};
+use octomarch::{Outputs, RenderOptions, load_scene, render};
 use serde_json::json;
 use std::io::Write;
 use std::time::Instant;
@@ -20,7 +20,7 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
     let t = check_time(a.scene.time)?;
     let scene = load_scene(&a.scene.scene, t)?;
     let all = pool(0)?;
-    let opts = RenderOptions::new(w, h);
+    let opts = RenderOptions::new(w, h).with_outputs(Outputs::ALL);
     // The SIMD time is the median of three renders after a warm-up.
     let (frame, ms) = all.install(|| {
         let mut f = render(&scene, &opts);

@@ -2,7 +2,7 @@
 
 use crate::Failure;
 use crate::args::{RenderArgs, SceneArgs, check_time, parse_size, pool};
-use octomarch::{Backend, Frame, RenderOptions, View, load_scene};
+use octomarch::{Backend, Frame, Outputs, RenderOptions, View, load_scene};
 use serde_json::json;
 use std::path::Path;
 
@@ -56,7 +56,9 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
     })?;
     let pool = pool(a.threads)?;
     let scene = load_scene(&a.scene.scene, t)?;
-    let opts = RenderOptions { width: w, height: h, backend, view };
+    // The error view compares hit masks, which needs depth.
+    let outputs = if error_view { Outputs::ALL } else { Outputs::COLOR };
+    let opts = RenderOptions::new(w, h).with_backend(backend).with_view(view).with_outputs(outputs);
     let mut frame = pool.install(|| octomarch::render(&scene, &opts));
     if error_view {
         let reference = pool.install(|| octomarch::quality::render_reference(&scene, &opts));

@@ -1,0 +1,88 @@
+//! The trees a frame's tiles march: the scene's tree pruned per tile (see
+//! [`CullTree`](crate::sdf::CullTree)), compiled once per set of dropped children and kept, so
+//! a window or an animation whose tree keeps its shape compiles each variant once.
+
+use super::{Eval, compile};
+use crate::lanes::Real;
+use crate::sdf::{CullTree, Dropped, Frustum, Sdf};
+use std::collections::HashMap;
+use std::sync::{Arc, RwLock};
+
+/// Most variants kept per tree; past it, tiles that need a new one march the full tree.
+const MAX_VARIANTS: usize = 1024;
+
+/// One pruned tree, compiled.
+pub struct Variant<T: Real> {
+    /// Distance.
+    pub dist: Eval<T>,
+    /// The same for one f32 lane (hand-backs), where the lane type has several.
+    pub single: Option<Eval<f32>>,
+    /// Nodes of the pruned tree.
+    pub nodes: usize,
+}
+
+impl<T: Real> Variant<T> {
+    /// `tree` compiled for `T` (and f32 for hand-backs when `T` has several lanes).
+    pub fn new(tree: &Sdf) -> Self {
+        Variant {
+            dist: compile::<T>(tree),
+            single: (T::LANES > 1).then(|| compile::<f32>(tree)),
+            nodes: tree.node_count(),
+        }
+    }
+}
+
+/// What a tile should march.
+pub enum TileTree<T: Real> {
+    /// Nothing of the scene can be seen from the tile: fill it with the background.
+    Empty,
+    /// The full tree (nothing could be dropped, or the cache is full).
+    Full,
+    /// A pruned tree.
+    Pruned(Arc<Variant<T>>),
+}
+
+/// The pruned variants of one tree for one slack.
+pub struct Variants<T: Real> {
+    tree: Sdf,
+    cull: CullTree,
+    cache: RwLock<HashMap<Dropped, Arc<Variant<T>>>>,
+}
+
+impl<T: Real> Variants<T> {
+    /// Variants of `tree` (as compiled: simplified, camera-relative) whose dropped children are
+    /// at least `slack` everywhere in the frustum they were dropped for.
+    pub fn new(tree: &Sdf, slack: f64) -> Self {
+        Variants { tree: tree.clone(), cull: CullTree::new(tree, slack), cache: RwLock::new(HashMap::new()) }
+    }
+    /// The slack these variants were built for.
+    pub fn slack(&self) -> f64 {
+        self.cull.slack()
+    }
+    /// Whether anything of the tree may be seen inside `f` (its root box alone: cheap).
+    #[inline]
+    pub fn visible(&self, f: &Frustum) -> bool {
+        self.cull.visible(f)
+    }
+    /// The tree to march inside `f`, compiling it the first time it is needed.
+    pub fn for_frustum(&self, f: &Frustum) -> TileTree<T> {
+        let Some(dropped) = self.cull.dropped(f) else { return TileTree::Empty };
+        if dropped == 0 {
+            return TileTree::Full;
+        }
+        // A poisoned lock only means another thread panicked mid-insert: the map is still valid.
+        if let Some(v) = self.cache.read().unwrap_or_else(|e| e.into_inner()).get(&dropped) {
+            return TileTree::Pruned(v.clone());
+        }
+        let mut cache = self.cache.write().unwrap_or_else(|e| e.into_inner());
+        if cache.len() >= MAX_VARIANTS {
+            return TileTree::Full;
+        }
+        let v = cache.entry(dropped).or_insert_with(|| Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped))));
+        TileTree::Pruned(v.clone())
+    }
+    /// Variants compiled so far.
+    pub fn compiled(&self) -> usize {
+        self.cache.read().unwrap_or_else(|e| e.into_inner()).len()
+    }
+}

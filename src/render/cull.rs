@@ -1,0 +1,53 @@
+//! Culling by frustum: the planes through the eye along the frame's 8-pixel block boundaries,
+//! made once per frame, so a tile or block asks cheaply whether it can see the scene at all and
+//! which parts of the tree it needs (see [`CullTree`](crate::sdf::CullTree)).
+
+use crate::camera::RayGen;
+use crate::march::CONE_TILE;
+use crate::sdf::{Frustum, Plane};
+use glam::DVec3;
+
+/// Block boundaries every [`CONE_TILE`] pixels: the planes through the eye, each oriented
+/// towards larger x (columns) or larger y (rows), grown by the slack, and the far plane.
+#[derive(Debug, Default)]
+pub(crate) struct FramePlanes {
+    cols: Vec<Plane>,
+    rows: Vec<Plane>,
+    far: Option<Plane>,
+    slack: f64,
+}
+
+impl FramePlanes {
+    /// Refills the planes for a `width × height` frame of `rays`, seen from `eye` (camera-
+    /// relative), out to `max_dist`; allocates only when the frame grows.
+    pub fn refill(&mut self, rays: &RayGen, eye: DVec3, (width, height): (usize, usize), max_dist: f64, slack: f64) {
+        let (w, h) = (width as f64, height as f64);
+        let (cx, cy) = (w * 0.5, h * 0.5);
+        self.slack = slack;
+        self.cols.clear();
+        self.cols.extend((0..=width.div_ceil(CONE_TILE)).map(|i| {
+            let x = (i * CONE_TILE) as f64 - 0.5;
+            Plane::through(eye, rays.dir(x, -0.5), rays.dir(x, h - 0.5), rays.dir(x + 1.0, cy))
+        }));
+        self.rows.clear();
+        self.rows.extend((0..=height.div_ceil(CONE_TILE)).map(|i| {
+            let y = (i * CONE_TILE) as f64 - 0.5;
+            Plane::through(eye, rays.dir(-0.5, y), rays.dir(w - 0.5, y), rays.dir(cx, y + 1.0))
+        }));
+        let forward = rays.dir(cx - 0.5, cy - 0.5);
+        // t·(d·f) ≤ t ≤ max_dist for every ray point marched.
+        self.far = Some(Plane { n: -forward, d: forward.dot(eye) + max_dist });
+    }
+
+    /// The frustum of the pixels in block columns `bx0..bx1` and block rows `by0..by1`, grown by
+    /// the slack.
+    #[inline]
+    pub fn frustum(&self, (bx0, bx1): (usize, usize), (by0, by1): (usize, usize)) -> Frustum {
+        let flip = |p: Plane| Plane { n: -p.n, d: -p.d };
+        let far = self.far.unwrap_or(Plane { n: DVec3::ZERO, d: 1.0 });
+        Frustum {
+            planes: [self.cols[bx0], flip(self.cols[bx1]), self.rows[by0], flip(self.rows[by1]), far]
+                .map(|p| p.grown(self.slack)),
+        }
+    }
+}
