@@ -3,7 +3,7 @@
 //! `cargo run --release --example profile_frame -- [SCENE] [WxH] [TIME] [FRAMES]`
 
 use octomarch::render::{Prepared, thread_pool};
-use octomarch::{Frame, RenderOptions, f32x8, load_scene};
+use octomarch::{Frame, RenderOptions, SimdLanes, load_scene};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -14,7 +14,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (w, h) = size.split_once('x').ok_or("size is WxH")?;
     let (w, h): (u32, u32) = (w.parse()?, h.parse()?);
     let scene = load_scene(name, t)?;
-    let simd = Prepared::<f32x8>::new(&scene);
+    let simd = Prepared::<SimdLanes>::new(&scene);
     let opts = RenderOptions::new(w, h);
     let mut frame = Frame::new(w, h);
     let pool = thread_pool(1)?;

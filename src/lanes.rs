@@ -7,7 +7,19 @@
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
-pub use wide::f32x8;
+pub use wide::{f32x8, f32x16};
+
+/// Most lanes any lane type has: the size of per-lane scratch arrays.
+pub const MAX_LANES: usize = 16;
+
+/// The lane type of the SIMD backend, chosen here once: sixteen lanes where AVX-512 gives them
+/// one register, eight elsewhere (an `f32x16` without AVX-512 would run as two `f32x8` halves).
+#[cfg(target_feature = "avx512f")]
+pub type SimdLanes = f32x16;
+/// The lane type of the SIMD backend, chosen here once: sixteen lanes where AVX-512 gives them
+/// one register, eight elsewhere (an `f32x16` without AVX-512 would run as two `f32x8` halves).
+#[cfg(not(target_feature = "avx512f"))]
+pub type SimdLanes = f32x8;
 
 /// A lane type: arithmetic, comparisons that produce a mask, and branch-free selection.
 ///
@@ -43,7 +55,7 @@ pub trait Real:
     /// Builds a value from per-lane f64 values.
     fn from_lanes(f: impl FnMut(usize) -> f64) -> Self;
     /// The lanes as f32, in one go (slots past `LANES` are zero): how results leave a packet.
-    fn to_f32_lanes(self) -> [f32; 8];
+    fn to_f32_lanes(self) -> [f32; MAX_LANES];
     /// Reads `LANES` consecutive lane values (a vector load for a packet).
     fn read_lanes(src: &[Self::Elem]) -> Self;
     /// Writes the `LANES` lane values to the front of `out` (a vector store for a packet).
@@ -134,6 +146,19 @@ pub trait Real:
     fn powf(self, e: Self) -> Self {
         Self::select(self.gt(Self::zero()), (self.ln() * e).exp(), Self::zero())
     }
+    /// `self^n` by repeated squaring: a handful of multiplications instead of `ln` and `exp`.
+    #[inline]
+    fn powi(self, mut n: u32) -> Self {
+        let (mut base, mut acc) = (self, Self::one());
+        while n > 0 {
+            if n & 1 == 1 {
+                acc = acc * base;
+            }
+            base = base * base;
+            n >>= 1;
+        }
+        acc
+    }
 }
 
 macro_rules! scalar_real {
@@ -156,8 +181,10 @@ macro_rules! scalar_real {
                 f(0) as $t
             }
             #[inline]
-            fn to_f32_lanes(self) -> [f32; 8] {
-                [self as f32, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+            fn to_f32_lanes(self) -> [f32; MAX_LANES] {
+                let mut a = [0.0; MAX_LANES];
+                a[0] = self as f32;
+                a
             }
             #[inline]
             fn read_lanes(src: &[$t]) -> Self {
@@ -246,119 +273,128 @@ macro_rules! scalar_real {
 scalar_real!(f32);
 scalar_real!(f64);
 
-impl Real for f32x8 {
-    type Mask = f32x8;
-    type Elem = f32;
-    const LANES: usize = 8;
-    const EPSILON: f64 = f32::EPSILON as f64;
-    #[inline]
-    fn splat(v: f64) -> Self {
-        f32x8::splat(v as f32)
-    }
-    #[inline]
-    fn lane(self, i: usize) -> f64 {
-        self.as_array()[i] as f64
-    }
-    #[inline]
-    fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
-        f32x8::new(std::array::from_fn(|i| f(i) as f32))
-    }
-    #[inline]
-    fn to_f32_lanes(self) -> [f32; 8] {
-        self.to_array()
-    }
-    #[inline]
-    fn read_lanes(src: &[f32]) -> Self {
-        let mut a = [0.0; 8];
-        a.copy_from_slice(&src[..8]);
-        f32x8::new(a)
-    }
-    #[inline]
-    fn write_lanes(self, out: &mut [f32]) {
-        out[..8].copy_from_slice(&self.to_array());
-    }
-    #[inline]
-    fn sqrt(self) -> Self {
-        f32x8::sqrt(self)
-    }
-    #[inline]
-    fn abs(self) -> Self {
-        f32x8::abs(self)
-    }
-    #[inline]
-    fn min(self, o: Self) -> Self {
-        self.fast_min(o)
-    }
-    #[inline]
-    fn max(self, o: Self) -> Self {
-        self.fast_max(o)
-    }
-    #[inline]
-    fn floor(self) -> Self {
-        f32x8::floor(self)
-    }
-    #[inline]
-    fn sin_cos(self) -> (Self, Self) {
-        f32x8::sin_cos(self)
-    }
-    #[inline]
-    fn ln(self) -> Self {
-        f32x8::ln(self)
-    }
-    #[inline]
-    fn exp(self) -> Self {
-        f32x8::exp(self)
-    }
-    #[inline]
-    fn lt(self, o: Self) -> Self {
-        self.simd_lt(o)
-    }
-    #[inline]
-    fn le(self, o: Self) -> Self {
-        self.simd_le(o)
-    }
-    #[inline]
-    fn gt(self, o: Self) -> Self {
-        self.simd_gt(o)
-    }
-    #[inline]
-    fn ge(self, o: Self) -> Self {
-        self.simd_ge(o)
-    }
-    #[inline]
-    fn is_nan(self) -> Self {
-        f32x8::is_nan(self)
-    }
-    #[inline]
-    fn select(m: Self, a: Self, b: Self) -> Self {
-        m.select(a, b)
-    }
-    #[inline]
-    fn any(m: Self) -> bool {
-        m.any()
-    }
-    #[inline]
-    fn mask_lane(m: Self, i: usize) -> bool {
-        m.to_bitmask() & (1 << i) != 0
-    }
-    #[inline]
-    fn bitmask(m: Self) -> u32 {
-        m.to_bitmask()
-    }
-    #[inline]
-    fn mask_splat(v: bool) -> Self {
-        if v { f32x8::splat(0.0).simd_eq(f32x8::splat(0.0)) } else { f32x8::splat(0.0) }
-    }
+macro_rules! wide_real {
+    ($t:ident, $n:literal) => {
+        impl Real for $t {
+            type Mask = $t;
+            type Elem = f32;
+            const LANES: usize = $n;
+            const EPSILON: f64 = f32::EPSILON as f64;
+            #[inline]
+            fn splat(v: f64) -> Self {
+                $t::splat(v as f32)
+            }
+            #[inline]
+            fn lane(self, i: usize) -> f64 {
+                self.as_array()[i] as f64
+            }
+            #[inline]
+            fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+                $t::new(std::array::from_fn(|i| f(i) as f32))
+            }
+            #[inline]
+            fn to_f32_lanes(self) -> [f32; MAX_LANES] {
+                let mut a = [0.0; MAX_LANES];
+                a[..$n].copy_from_slice(&self.to_array());
+                a
+            }
+            #[inline]
+            fn read_lanes(src: &[f32]) -> Self {
+                let mut a = [0.0; $n];
+                a.copy_from_slice(&src[..$n]);
+                $t::new(a)
+            }
+            #[inline]
+            fn write_lanes(self, out: &mut [f32]) {
+                out[..$n].copy_from_slice(&self.to_array());
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                $t::sqrt(self)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                $t::abs(self)
+            }
+            #[inline]
+            fn min(self, o: Self) -> Self {
+                self.fast_min(o)
+            }
+            #[inline]
+            fn max(self, o: Self) -> Self {
+                self.fast_max(o)
+            }
+            #[inline]
+            fn floor(self) -> Self {
+                $t::floor(self)
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                $t::sin_cos(self)
+            }
+            #[inline]
+            fn ln(self) -> Self {
+                $t::ln(self)
+            }
+            #[inline]
+            fn exp(self) -> Self {
+                $t::exp(self)
+            }
+            #[inline]
+            fn lt(self, o: Self) -> Self {
+                self.simd_lt(o)
+            }
+            #[inline]
+            fn le(self, o: Self) -> Self {
+                self.simd_le(o)
+            }
+            #[inline]
+            fn gt(self, o: Self) -> Self {
+                self.simd_gt(o)
+            }
+            #[inline]
+            fn ge(self, o: Self) -> Self {
+                self.simd_ge(o)
+            }
+            #[inline]
+            fn is_nan(self) -> Self {
+                $t::is_nan(self)
+            }
+            #[inline]
+            fn select(m: Self, a: Self, b: Self) -> Self {
+                m.select(a, b)
+            }
+            #[inline]
+            fn any(m: Self) -> bool {
+                m.any()
+            }
+            #[inline]
+            fn mask_lane(m: Self, i: usize) -> bool {
+                m.to_bitmask() & (1 << i) != 0
+            }
+            #[inline]
+            fn bitmask(m: Self) -> u32 {
+                m.to_bitmask()
+            }
+            #[inline]
+            fn mask_splat(v: bool) -> Self {
+                if v { $t::splat(0.0).simd_eq($t::splat(0.0)) } else { $t::splat(0.0) }
+            }
+        }
+    };
 }
+
+wide_real!(f32x8, 8);
+wide_real!(f32x16, 16);
 
 /// The SIMD instruction set `f32x8` was compiled for (what the CLI reports).
 pub fn simd_level() -> &'static str {
     if cfg!(target_feature = "avx512f") {
-        "avx512 (f32x8 on AVX/AVX2 registers)"
+        "avx512 (f32x16 packets)"
     } else if cfg!(target_feature = "avx2") && cfg!(target_feature = "fma") {
-        "avx2+fma"
+        "avx2+fma (f32x8 packets)"
     } else if cfg!(target_feature = "avx") {
-        "avx"
+        "avx (f32x8 packets)"
     } else if cfg!(target_arch = "x86_64") {
         "sse2 (f32x8 as two halves: build with -C target-cpu=native)"
     } else if cfg!(target_arch = "aarch64") {
@@ -401,7 +437,7 @@ impl<T: Real> V3<T> {
     /// Builds a vector from per-lane f64 vectors.
     #[inline]
     pub fn from_lanes(mut f: impl FnMut(usize) -> glam::DVec3) -> Self {
-        let v: [glam::DVec3; 8] = std::array::from_fn(|i| if i < T::LANES { f(i) } else { glam::DVec3::ZERO });
+        let v: [glam::DVec3; MAX_LANES] = std::array::from_fn(|i| if i < T::LANES { f(i) } else { glam::DVec3::ZERO });
         Self::new(T::from_lanes(|i| v[i].x), T::from_lanes(|i| v[i].y), T::from_lanes(|i| v[i].z))
     }
     /// Component `a` (0 = x, 1 = y, 2 = z).
@@ -511,6 +547,19 @@ impl<T: Real> Neg for V3<T> {
 mod tests {
     use super::*;
 
+    /// `powi` agrees with `powf` where both apply (it replaces it for integer shininess).
+    #[test]
+    fn integer_powers_match_powf() {
+        for x in [0.0f64, 1e-3, 0.3, 0.5, 0.99, 1.0] {
+            for n in [1u32, 2, 7, 10, 32, 200] {
+                let (a, b) = (Real::powi(x, n), x.powf(n as f64));
+                assert!((a - b).abs() <= 1e-12 * b.max(1e-300) + 1e-300, "{x}^{n}: {a} vs {b}");
+                let (a, b) = (Real::powi(f32x16::splat(x as f32), n).lane(3), (x as f32).powf(n as f32) as f64);
+                assert!((a - b).abs() <= 1e-5 * b + 1e-30, "{x}^{n} in f32x16: {a} vs {b}");
+            }
+        }
+    }
+
     /// `mask_from_bits` inverts `bitmask` on every lane type, for every pattern of lanes.
     #[test]
     fn masks_round_trip_through_bits() {
@@ -523,5 +572,6 @@ mod tests {
         check::<f32>();
         check::<f64>();
         check::<f32x8>();
+        check::<f32x16>();
     }
 }

@@ -63,16 +63,40 @@ fn bench_json_reports_backends_and_ratios() {
     let out = octomarch(&["bench", "part4", "--size", "96x54", "--frames", "2", "--json"], &d);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json(&out);
-    for f in ["width", "height", "frames", "results", "simd_speedup", "thread_scaling"] {
-        assert!(v.get(f).is_some(), "bench --json lacks {f}: {v}");
+    for f in ["width", "height", "frames", "results", "simd_speedup", "thread_scaling", "frame_vs_fill"] {
+        assert!(v[f].is_number() || v[f].is_array(), "bench --json lacks {f}: {v}");
     }
     let results = v["results"].as_array().unwrap();
-    assert_eq!(results.len(), 3);
+    let names: Vec<&str> = results.iter().map(|r| r["backend"].as_str().unwrap()).collect();
+    assert_eq!(names, ["scalar", "simd", "simd", "fill"]);
     for r in results {
-        for f in ["backend", "threads", "ms_median", "ms_min"] {
+        for f in ["backend", "threads", "ms_median", "ms_min", "ms_max"] {
             assert!(r.get(f).is_some(), "bench result lacks {f}");
         }
     }
+    // Every renderer reports where its time went, phase by phase, and what it evaluated.
+    for r in &results[..3] {
+        let p = &r["profile"];
+        for phase in ["setup", "cone", "march", "normals", "shading", "stores"] {
+            assert!(p["phases_ms"][phase].as_f64().is_some_and(|ms| ms >= 0.0), "no {phase} time: {p}");
+        }
+        assert!(p["evals_per_pixel"].as_f64().is_some_and(|e| e > 0.0), "{p}");
+        assert!(p["nodes_per_step"].as_f64().is_some_and(|n| n > 0.0), "{p}");
+    }
+}
+
+#[test]
+fn bench_takes_a_list_of_backends() {
+    let d = tempdir("bench_list");
+    let out = octomarch(&["bench", "part1", "--size", "32x18", "--frames", "1", "--backends", "simd", "--json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    assert_eq!(v["results"].as_array().unwrap().len(), 1);
+    assert!(v["simd_speedup"].is_null(), "no scalar run, no ratio: {v}");
+    let bad = octomarch(&["bench", "part1", "--backends", "gpu"], &d);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--backends") && err.lines().count() == 1, "{err}");
 }
 
 #[test]

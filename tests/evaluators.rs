@@ -1,4 +1,4 @@
-//! One evaluator suite, instantiated for every backend (scalar f32, SIMD f32x8), each checked
+//! One evaluator suite, instantiated for every lane type (scalar f32, SIMD f32x8 and f32x16), each checked
 //! against the f64 oracle on every node kind, at random points and at special values.
 
 mod common;
@@ -6,7 +6,7 @@ mod common;
 use common::{Rng, catalogue};
 use octomarch::compile::{Eval, compile};
 use octomarch::sdf::simplify;
-use octomarch::{DVec3, Real, V3, f32x8};
+use octomarch::{DVec3, Real, V3, f32x8, f32x16};
 
 const POINTS: usize = 10_000;
 
@@ -48,6 +48,11 @@ fn scalar_matches_f64_oracle() {
 #[test]
 fn simd_matches_f64_oracle() {
     suite::<f32x8>("simd");
+}
+
+#[test]
+fn simd16_matches_f64_oracle() {
+    suite::<f32x16>("simd16");
 }
 
 const SPECIALS: [f64; 9] = [0.0, -0.0, 1e30, -1e30, 1e-40, -1e-40, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];

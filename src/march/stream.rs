@@ -10,7 +10,7 @@
 
 use super::{LaneState, MarchParams};
 use crate::compile::Eval;
-use crate::lanes::{Real, V3};
+use crate::lanes::{MAX_LANES, Real, V3};
 use glam::DVec3;
 
 /// Most rays in one batch: a tile.
@@ -51,7 +51,7 @@ pub struct StreamStats {
     pub evals: u32,
     /// Rays handed back still marching (see [`MarchParams::handoff`]): their `t` is the last
     /// point known safe and their `steps` the steps taken so far; `hit` and `exhausted` are 0.
-    pub pending: [u16; 8],
+    pub pending: [u16; MAX_LANES],
     /// How many of `pending` are set.
     pub pending_count: usize,
 }
@@ -64,7 +64,7 @@ pub struct StreamStats {
 pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T>, m: &MarchParams<T>) -> StreamStats {
     let max_steps = T::splat(m.max_steps as f64);
     let mut stats = StreamStats::default();
-    let mut slot = [0usize; 8];
+    let mut slot = [0usize; MAX_LANES];
     let mut held = 0u32;
     let mut next = 0;
     let mut s = LaneState::new(T::zero(), T::zero(), T::mask_splat(false), m);
@@ -110,11 +110,11 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
 
 /// Writes the outcome of the lanes in `lanes` to their rays.
 #[inline]
-fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; 8], lanes: u32, s: &LaneState<T>) {
+fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; MAX_LANES], lanes: u32, s: &LaneState<T>) {
     if lanes == 0 {
         return;
     }
-    let (mut t, mut steps) = ([T::Elem::default(); 8], [T::Elem::default(); 8]);
+    let (mut t, mut steps) = ([T::Elem::default(); MAX_LANES], [T::Elem::default(); MAX_LANES]);
     s.t.write_lanes(&mut t);
     s.steps.write_lanes(&mut steps);
     let (hit, exhausted) = (T::bitmask(s.hit), T::bitmask(s.exhausted));
@@ -131,8 +131,13 @@ fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; 8], lanes: u32, s: &LaneSt
 /// Gives the next queued rays to the lanes of `idle`: their inputs gathered lane by lane
 /// (direction x, y, z, t0, t1), and the lanes that got one, as bits.
 #[inline]
-fn refill<T: Real>(b: &RayBatch<T>, slot: &mut [usize; 8], idle: u32, next: &mut usize) -> ([[T::Elem; 8]; 5], u32) {
-    let mut g = [[T::Elem::default(); 8]; 5];
+fn refill<T: Real>(
+    b: &RayBatch<T>,
+    slot: &mut [usize; MAX_LANES],
+    idle: u32,
+    next: &mut usize,
+) -> ([[T::Elem; MAX_LANES]; 5], u32) {
+    let mut g = [[T::Elem::default(); MAX_LANES]; 5];
     let mut got = 0;
     for i in (0..T::LANES).filter(|&i| idle >> i & 1 == 1) {
         if *next >= b.queued {

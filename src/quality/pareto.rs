@@ -4,7 +4,7 @@
 
 use super::metrics::{ErrorReport, compare};
 use super::reference::render_reference;
-use crate::lanes::f32x8;
+use crate::lanes::SimdLanes;
 use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::Scene;
@@ -97,7 +97,7 @@ pub fn sweep(
     for (i, settings) in grid.iter().enumerate() {
         let mut s = scene.clone();
         s.march = *settings;
-        let p = Prepared::<f32x8>::new(&s);
+        let p = Prepared::<SimdLanes>::new(&s);
         let timed = opts.with_outputs(Outputs::COLOR);
         p.render_into(&timed, &mut frame);
         let mut times: Vec<f64> = (0..repeats.max(1))

@@ -9,7 +9,7 @@ use super::packet::{Marched, PacketCtx, shade_packet};
 use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
-use crate::lanes::{Real, V3};
+use crate::lanes::{MAX_LANES, Real, V3};
 use crate::march::{
     CONE_TILE, CONES, MarchParams, MarchResult, RayBatch, TILE_W, cone_index, cone_starts, march, march_stream,
 };
@@ -17,10 +17,12 @@ use crate::sdf::RayClip;
 use glam::DVec3;
 use std::time::Instant;
 
-/// Packet footprint in pixels for a lane type: 4×2 for eight lanes, 1×1 for one.
+/// Packet footprint in pixels for a lane type: 4×4 for sixteen lanes, 4×2 for eight, 1×1 for
+/// one (a packet always lies inside one 8×8 block).
 #[inline]
 pub(crate) fn packet_shape<T: Real>() -> (usize, usize) {
     match T::LANES {
+        16 => (4, 4),
         8 => (4, 2),
         n => (n, 1),
     }
@@ -375,8 +377,8 @@ fn finish_lanes<T: Real>(
     params: &MarchParams<f32>,
     stats: &mut Stats,
 ) {
-    let mut t: [f64; 8] = std::array::from_fn(|i| if i < T::LANES { res.t.lane(i) } else { 0.0 });
-    let mut steps: [f64; 8] = std::array::from_fn(|i| if i < T::LANES { res.steps.lane(i) } else { 0.0 });
+    let mut t: [f64; MAX_LANES] = std::array::from_fn(|i| if i < T::LANES { res.t.lane(i) } else { 0.0 });
+    let mut steps: [f64; MAX_LANES] = std::array::from_fn(|i| if i < T::LANES { res.steps.lane(i) } else { 0.0 });
     let (mut hit, mut exhausted) = (T::bitmask(res.hit), T::bitmask(res.exhausted));
     let pending = T::bitmask(res.pending);
     for i in (0..T::LANES).filter(|&i| pending >> i & 1 == 1) {

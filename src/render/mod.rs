@@ -10,7 +10,7 @@ mod prepared;
 pub use frame::{Frame, Outputs, Phase, Stats, View};
 pub use prepared::Prepared;
 
-use crate::lanes::f32x8;
+use crate::lanes::SimdLanes;
 use crate::scene::Scene;
 use std::fmt;
 use std::time::Instant;
@@ -20,7 +20,8 @@ use std::time::Instant;
 pub enum Backend {
     /// One ray at a time in f32: the baseline and the oracle.
     Scalar,
-    /// Eight rays at a time in `f32x8`.
+    /// Packets of rays: [`SimdLanes`](crate::SimdLanes) (sixteen lanes with AVX-512, eight
+    /// elsewhere).
     Simd,
 }
 
@@ -101,7 +102,7 @@ pub fn render_into(scene: &Scene, opts: &RenderOptions, frame: &mut Frame) {
     let start = Instant::now();
     match opts.backend {
         Backend::Scalar => Prepared::<f32>::new(scene).render_into(opts, frame),
-        Backend::Simd => Prepared::<f32x8>::new(scene).render_into(opts, frame),
+        Backend::Simd => Prepared::<SimdLanes>::new(scene).render_into(opts, frame),
     }
     frame.stats.ms = start.elapsed().as_secs_f64() * 1e3;
 }

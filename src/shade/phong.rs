@@ -50,7 +50,12 @@ pub fn shade_material<T: Real>(
     let zero = T::zero();
     let mut colour = V3::<T>::splat(lighting.ambient).mul_elem(ka) * occlusion;
     let v = (eye - p).normalize_or_zero();
-    let alpha = T::splat(alpha);
+    // Integer shininess (the usual case) by multiplication; any other through ln and exp.
+    let int_alpha = (alpha.fract() == 0.0 && (1.0..=1024.0).contains(&alpha)).then_some(alpha as u32);
+    let pow = |x: T| match int_alpha {
+        Some(n) => x.powi(n),
+        None => x.powf(T::splat(alpha)),
+    };
     for (i, light) in lighting.lights.iter().enumerate() {
         let l = (V3::<T>::splat(light.pos) - p).normalize_or_zero();
         // R = reflect(−L, N) = −L + 2(N·L)N.
@@ -58,7 +63,7 @@ pub fn shade_material<T: Real>(
         let r = (n * (T::splat(2.0) * dot_ln) - l).normalize_or_zero();
         let dot_rv = r.dot(v);
         let lit = dot_ln.ge(zero);
-        let spec = T::select(lit & dot_rv.ge(zero), dot_rv.powf(alpha), zero);
+        let spec = T::select(lit & dot_rv.ge(zero), pow(dot_rv), zero);
         let diff = T::select(lit, dot_ln, zero);
         let vis = if T::any(lit) { shadow(i, &l) } else { T::one() };
         let term = kd * diff + ks * spec;

@@ -7,7 +7,7 @@ mod orbit;
 pub use orbit::Orbit;
 
 use crate::font;
-use crate::lanes::f32x8;
+use crate::lanes::SimdLanes;
 use crate::render::{Backend, Frame, Prepared, RenderOptions, View};
 use crate::scene::{Scene, SceneScript, ScriptError, load_script};
 use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
@@ -157,7 +157,7 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
         error: None,
         notice: None,
     };
-    let mut simd = Prepared::<f32x8>::new(&scene);
+    let mut simd = Prepared::<SimdLanes>::new(&scene);
     let mut scalar: Option<Prepared<f32>> = None;
     let mut frame = Frame::new(cfg.width, cfg.height);
     let mut buffer = vec![0u32; ww * wh];

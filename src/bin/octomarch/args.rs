@@ -79,6 +79,10 @@ pub struct BenchArgs {
     /// simd (SIMD, every core), fill (filling the colour buffer, one thread: the floor).
     #[arg(long, default_value = "scalar,simd1,simd,fill")]
     pub backends: String,
+    /// March with octomarch's default settings instead of the scene's own (its distance range
+    /// kept), as the accuracy tests do.
+    #[arg(long)]
+    pub default_march: bool,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

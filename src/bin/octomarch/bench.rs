@@ -5,7 +5,7 @@
 use crate::Failure;
 use crate::args::{BenchArgs, check_time, parse_size, pool};
 use octomarch::render::Prepared;
-use octomarch::{Frame, Phase, RenderOptions, Stats, f32x8, load_scene};
+use octomarch::{Frame, Phase, RenderOptions, SimdLanes, Stats, load_scene};
 use serde_json::{Value, json};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -78,12 +78,16 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
         return Err(Failure::input(format!("--frames: expected 1..=10000, got {}", a.frames)));
     }
     let configs = Config::parse(&a.backends)?;
-    let scene = load_scene(&a.scene.scene, t)?;
+    let mut scene = load_scene(&a.scene.scene, t)?;
+    if a.default_march {
+        let (min_dist, max_dist) = (scene.march.min_dist, scene.march.max_dist);
+        scene.march = octomarch::march::MarchSettings { min_dist, max_dist, ..Default::default() };
+    }
     let one = pool(1)?;
     let all = pool(0)?;
     let opts = RenderOptions::new(w, h);
     let scalar = configs.contains(&Config::Scalar).then(|| Prepared::<f32>::new(&scene));
-    let simd = Prepared::<f32x8>::new(&scene);
+    let simd = Prepared::<SimdLanes>::new(&scene);
     let mut frame = Frame::new(w, h);
     let mut fill_buf = vec![0u8; w as usize * h as usize * 4];
     let background = scene.background.to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8);
@@ -182,7 +186,7 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     eprintln!(" ({})", octomarch::simd_level());
     if a.json {
         let v = json!({
-            "scene": a.scene.scene, "width": w, "height": h, "time": t, "frames": a.frames,
+            "scene": a.scene.scene, "default_march": a.default_march, "width": w, "height": h, "time": t, "frames": a.frames,
             "results": results, "simd_speedup": simd_speedup, "thread_scaling": thread_scaling,
             "frame_vs_fill": vs_fill, "simd": octomarch::simd_level(),
             "steps_per_ray": frame.stats.steps_per_ray(), "variants_compiled": simd.variants_compiled(),
