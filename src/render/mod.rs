@@ -1,5 +1,6 @@
 //! Rendering: a scene compiled for one lane type, bands of rows spread over the cores with rayon,
-//! 4×2-pixel packets (or single pixels for the scalar backend) marched and shaded.
+//! blocks that cannot see the scene filled, 4×4- or 4×2-pixel packets (single pixels for the scalar
+//! backend) marched on the tree pruned per tile, and shaded.
 
 mod band;
 mod cull;
