@@ -5,7 +5,7 @@
 //! [`packet`](super::packet) for shading.
 
 use super::cull::FramePlanes;
-use super::packet::{Marched, PacketCtx, shade_packet};
+use super::packet::{Marched, PacketCtx, ShadowTrees, shade_packet};
 use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
@@ -13,7 +13,7 @@ use crate::lanes::{MAX_LANES, Real, V3};
 use crate::march::{
     CONE_TILE, CONES, MarchParams, MarchResult, RayBatch, TILE_W, cone_index, cone_starts, march, march_stream,
 };
-use crate::sdf::RayClip;
+use crate::sdf::{Aabb, Frustum, RayClip};
 use glam::DVec3;
 use std::time::Instant;
 
@@ -128,9 +128,29 @@ struct Band<'a, T: Real> {
     /// The camera's and the bounds' constants in the lane type, converted once per band.
     dirs: LaneRays<T>,
     clip: Option<RayClip<T>>,
+    /// How far hit points may lie off the surface (the frame's culling slack).
+    slack: f64,
 }
 
 impl<T: Real> Band<'_, T> {
+    /// The trees the shadow rays of a tile whose hit points lie in `hits` march, light by light;
+    /// `None` where the scene has no shadows, nothing is culled or nothing was hit.
+    fn shadow_trees(&self, hits: &Aabb) -> Option<ShadowTrees<T>> {
+        let p = self.p;
+        let cull = p.shadow_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)?;
+        if hits.is_empty() {
+            return None;
+        }
+        // Shadow rays start 2e-3 off the (refined) hit points and end at their light.
+        let starts = hits.expand(2e-3 + self.slack);
+        let mut trees = ShadowTrees::full();
+        for (tree, light) in trees.per_light.iter_mut().zip(&p.lighting.lights) {
+            let region = starts.union(&Aabb { min: light.pos, max: light.pos });
+            *tree = cull.variants.for_frustum(&Frustum::from_box(&region));
+        }
+        Some(trees)
+    }
+
     /// The rays of the packet at `(px, py)` of `tile`: directions, and each lane's interval
     /// clipped to the scene bounds and to `[min_dist, max_dist)`, starting no earlier than where
     /// its cone stopped. Lanes whose interval is empty never march.
@@ -185,11 +205,12 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         single,
         dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
         clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
+        slack: ctx.cull.map_or(0.0, |(planes, _)| planes.slack()),
     };
     let background = band.packets.background_rgba;
     stats.rays += (out.width * out.rows) as u64;
     let by = out.y0 / CONE_TILE;
-    // On the stack, made once per band and only when streaming.
+    // The tile's rays and outcomes: made once per band, on the first tile that has rays.
     let mut batch: Option<RayBatch<T>> = None;
     for tx in (0..out.width).step_by(TILE_W) {
         let mut tile = Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; CONES] };
@@ -238,27 +259,29 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             tile.cones = starts;
         }
         clock.lap(&mut stats, Phase::Cone);
+        let batch = batch.get_or_insert_with(RayBatch::default);
         if p.stream {
-            let batch = batch.get_or_insert_with(RayBatch::default);
             stream_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
         } else {
-            packet_tile(&band, &tree, &tile, &mut out, &mut stats, &mut clock);
+            packet_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
         }
     }
     stats
 }
 
-/// The tile packet by packet, each marched until its last lane stops (or hands it back).
+/// The tile packet by packet, each marched until its last lane stops (or hands it back), the
+/// outcomes written to `b`; then the packets shaded.
 fn packet_tile<T: Real>(
     band: &Band<'_, T>,
     tree: &Tree<'_, T>,
     tile: &Tile,
+    b: &mut RayBatch<T>,
     out: &mut BandOut<'_>,
     stats: &mut Stats,
     clock: &mut PhaseClock,
 ) {
     let ctx = &band.packets;
-    for corner in tile.packets::<T>(out.rows) {
+    for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         let (dir, t0, t1) = band.packet_rays(tile, corner, out.y0);
         let valid = out.inside::<T>(corner);
         let active = t0.lt(t1) & T::mask_from_bits(valid);
@@ -274,15 +297,15 @@ fn packet_tile<T: Real>(
         stats.sdf_evals += res.evals as u64 * T::LANES as u64;
         stats.lane_slots += res.evals as u64 * T::LANES as u64;
         stats.node_evals += res.evals as u64 * T::LANES as u64 * tree.nodes;
+        b.put(k * T::LANES, &dir, &res);
         clock.lap(stats, Phase::March);
-        let (t, hit, steps, exhausted) = (res.t, res.hit, res.steps, res.exhausted);
-        let m = Marched { dir, t, hit, steps, exhausted, valid, refine: false };
-        shade_packet(ctx, tree.dist, m, corner, out, stats, clock);
     }
+    shade_tile(band, tree, tile, b, false, out, stats, clock);
 }
 
 /// The tile as one ray stream: every ray generated packet-wide into `b`, the open ones marched
-/// with lane refill, the hand-backs finished one by one, then the packets shaded.
+/// with lane refill, the hand-backs finished one by one, then the packets shaded (their hits
+/// refined there).
 fn stream_tile<T: Real>(
     band: &Band<'_, T>,
     tree: &Tree<'_, T>,
@@ -297,14 +320,8 @@ fn stream_tile<T: Real>(
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         let base = k * T::LANES;
         let (dir, t0, t1) = band.packet_rays(tile, corner, out.y0);
-        dir.x.write_lanes(&mut b.dir[0][base..]);
-        dir.y.write_lanes(&mut b.dir[1][base..]);
-        dir.z.write_lanes(&mut b.dir[2][base..]);
-        t0.write_lanes(&mut b.t[base..]);
+        b.put(base, &dir, &MarchResult::nothing(t0));
         t1.write_lanes(&mut b.t1[base..]);
-        T::zero().write_lanes(&mut b.steps[base..]);
-        T::zero().write_lanes(&mut b.hit[base..]);
-        T::zero().write_lanes(&mut b.exhausted[base..]);
         let open = T::bitmask(t0.lt(t1)) & out.inside::<T>(corner);
         for i in (0..T::LANES).filter(|&i| open >> i & 1 == 1) {
             b.queue[b.queued] = (base + i) as u16;
@@ -320,9 +337,29 @@ fn stream_tile<T: Real>(
         finish_ray(tree, b, r as usize, band.origin, &band.single, stats);
     }
     clock.lap(stats, Phase::March);
+    shade_tile(band, tree, tile, b, true, out, stats, clock);
+}
+
+/// Shades the marched packets of `tile` from `b` (`refine`: their hits still need refining),
+/// with shadow rays marching the trees pruned for the tile's hits.
+#[allow(clippy::too_many_arguments)]
+fn shade_tile<T: Real>(
+    band: &Band<'_, T>,
+    tree: &Tree<'_, T>,
+    tile: &Tile,
+    b: &RayBatch<T>,
+    refine: bool,
+    out: &mut BandOut<'_>,
+    stats: &mut Stats,
+    clock: &mut PhaseClock,
+) {
+    let packets = tile.packets::<T>(out.rows).count();
+    let shadows = band.shadow_trees(&b.hit_box(packets * T::LANES, band.origin));
+    let ctx = band.packets.with_shadows(shadows.as_ref());
+    clock.lap(stats, Phase::Shading);
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
-        let m = Marched::from_batch(b, k * T::LANES, out.inside::<T>(corner));
-        shade_packet(ctx, tree.dist, m, corner, out, stats, clock);
+        let m = Marched { refine, ..Marched::from_batch(b, k * T::LANES, out.inside::<T>(corner)) };
+        shade_packet(&ctx, tree.dist, m, corner, out, stats, clock);
     }
 }
 

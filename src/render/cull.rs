@@ -39,6 +39,11 @@ impl FramePlanes {
         self.far = Some(Plane { n: -forward, d: forward.dot(eye) + max_dist });
     }
 
+    /// The slack the planes were grown by.
+    pub fn slack(&self) -> f64 {
+        self.slack
+    }
+
     /// The frustum of the pixels in block columns `bx0..bx1` and block rows `by0..by1`, grown by
     /// the slack.
     #[inline]
@@ -46,8 +51,15 @@ impl FramePlanes {
         let flip = |p: Plane| Plane { n: -p.n, d: -p.d };
         let far = self.far.unwrap_or(Plane { n: DVec3::ZERO, d: 1.0 });
         Frustum {
-            planes: [self.cols[bx0], flip(self.cols[bx1]), self.rows[by0], flip(self.rows[by1]), far]
-                .map(|p| p.grown(self.slack)),
+            planes: [
+                self.cols[bx0],
+                flip(self.cols[bx1]),
+                self.rows[by0],
+                flip(self.rows[by1]),
+                far,
+                Plane::EVERYWHERE,
+            ]
+            .map(|p| p.grown(self.slack)),
         }
     }
 }

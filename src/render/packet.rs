@@ -4,18 +4,20 @@
 use super::band::{BandOut, PhaseClock, packet_shape};
 use super::frame::{heat, to_byte};
 use super::{Phase, Prepared, Stats, View};
-use crate::compile::Eval;
+use crate::compile::{Eval, TileTree};
 use crate::lanes::{Real, V3};
-use crate::march::{MarchParams, RayBatch, refine_hits};
+use crate::march::{MarchParams, MarchResult, RayBatch, refine_hits};
+use crate::sdf::Aabb;
 use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
 use glam::DVec3;
 
 /// What every packet of a band shares, made once per band.
+#[derive(Clone, Copy)]
 pub(crate) struct PacketCtx<'a, T: Real> {
     p: &'a Prepared<T>,
     /// The march's constants (refinement happens here for streamed tiles).
     pub params: &'a MarchParams<T>,
-    view: View,
+    pub view: View,
     /// The camera-relative eye, in lanes.
     pub origin: V3<T>,
     /// Whether the packet needs normals (its materials or the view).
@@ -23,6 +25,8 @@ pub(crate) struct PacketCtx<'a, T: Real> {
     background: V3<T>,
     /// The background as an RGBA8 pixel (little-endian u32).
     pub background_rgba: u32,
+    /// The current tile's shadow trees (`None`: the full tree for every light).
+    pub shadows: Option<&'a ShadowTrees<T>>,
 }
 
 impl<'a, T: Real> PacketCtx<'a, T> {
@@ -37,7 +41,15 @@ impl<'a, T: Real> PacketCtx<'a, T> {
             normals: (p.needs_normals && view == View::Color) || view == View::Normals,
             background: V3::splat(p.scene.background),
             background_rgba: u32::from_le_bytes([r, g, b, 255]),
+            shadows: None,
         }
+    }
+    /// The same context shading with `shadows` (a tile's shadow trees).
+    pub fn with_shadows<'b>(&self, shadows: Option<&'b ShadowTrees<T>>) -> PacketCtx<'b, T>
+    where
+        'a: 'b,
+    {
+        PacketCtx { shadows, ..*self }
     }
 }
 
@@ -57,6 +69,31 @@ pub(crate) struct Marched<T: Real> {
     pub valid: u32,
     /// Whether the hits still need refining (the stream leaves that to the shading).
     pub refine: bool,
+}
+
+impl<T: Real> RayBatch<T> {
+    /// Writes a marched packet's directions and outcome at index `base`.
+    #[inline]
+    pub fn put(&mut self, base: usize, dir: &V3<T>, r: &MarchResult<T>) {
+        let flag = |m: T::Mask| T::select(m, T::one(), T::zero());
+        dir.x.write_lanes(&mut self.dir[0][base..]);
+        dir.y.write_lanes(&mut self.dir[1][base..]);
+        dir.z.write_lanes(&mut self.dir[2][base..]);
+        r.t.write_lanes(&mut self.t[base..]);
+        r.steps.write_lanes(&mut self.steps[base..]);
+        flag(r.hit).write_lanes(&mut self.hit[base..]);
+        flag(r.exhausted).write_lanes(&mut self.exhausted[base..]);
+    }
+    /// The box holding the hit points of the first `n` rays, seen from `origin` (empty if none).
+    pub fn hit_box(&self, n: usize, origin: DVec3) -> Aabb {
+        let mut b = Aabb { min: DVec3::INFINITY, max: DVec3::NEG_INFINITY };
+        for r in (0..n).filter(|&r| self.hit[r].into() > 0.5) {
+            let d = DVec3::new(self.dir[0][r].into(), self.dir[1][r].into(), self.dir[2][r].into());
+            let p = origin + d * self.t[r].into();
+            b = Aabb { min: b.min.min(p), max: b.max.max(p) };
+        }
+        b
+    }
 }
 
 impl<T: Real> Marched<T> {
@@ -116,7 +153,7 @@ pub(crate) fn shade_packet<T: Real>(
             clock.lap(stats, Phase::Normals);
         }
         shown = match view {
-            View::Color => V3::select(hit, shade(p, pos, nrm, ctx.origin, hit, stats), shown),
+            View::Color => V3::select(hit, shade(ctx, pos, nrm, hit, stats), shown),
             View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, shown),
             View::Depth => {
                 let g = T::one() - t * T::splat(1.0 / march_s.max_dist);
@@ -173,8 +210,26 @@ fn store_rows<T: Real, E: Copy, const N: usize>(
     }
 }
 
-/// Shades the hit lanes of a packet: material lookup, then each material present in the packet.
-fn shade<T: Real>(p: &Prepared<T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
+/// Most lights whose shadow rays get a tree pruned per tile; lights past it march the full tree.
+pub(crate) const MAX_SHADOW_LIGHTS: usize = 8;
+
+/// What a tile's shadow rays march towards each light: the tree pruned to the box between the
+/// tile's hit points and the light ([`TileTree::Empty`]: nothing there can shade them).
+pub(crate) struct ShadowTrees<T: Real> {
+    pub per_light: [TileTree<T>; MAX_SHADOW_LIGHTS],
+}
+
+impl<T: Real> ShadowTrees<T> {
+    /// Every light's shadow rays march the full tree.
+    pub fn full() -> Self {
+        ShadowTrees { per_light: std::array::from_fn(|_| TileTree::Full) }
+    }
+}
+
+/// Shades the hit lanes of a packet: material lookup, occlusion, each light's shadow once (for
+/// the lanes it lights), then each material present in the packet.
+fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
+    let p = ctx.p;
     let lighting = &p.lighting;
     let lanes = T::LANES as u64;
     let ids = p.materials.as_ref().map(|m| {
@@ -189,12 +244,34 @@ fn shade<T: Real>(p: &Prepared<T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mas
         }
         None => T::one(),
     };
+    // Visibility of each light, marched once per packet whatever the number of materials in it,
+    // and only on the lanes the light reaches (L·N ≥ 0: the others get no light from it anyway).
+    let mut seen = [None::<T>; MAX_SHADOW_LIGHTS];
     let mut shadow = |i: usize, l: &V3<T>| -> T {
         let Some(k) = lighting.shadows else { return T::one() };
+        if let Some(Some(v)) = seen.get(i) {
+            return *v;
+        }
+        let full = TileTree::Full;
+        let tree = ctx.shadows.and_then(|s| s.per_light.get(i)).unwrap_or(&full);
+        let f = match tree {
+            TileTree::Empty => return T::one(),
+            TileTree::Full => &p.dist,
+            TileTree::Pruned(v) => &v.dist,
+        };
         let to_light = V3::<T>::splat(lighting.lights[i].pos) - pos;
         let start = pos + n * T::splat(2e-3);
-        let (v, e) = soft_shadow(&p.dist, start, *l, to_light.length(), k, hit);
+        let mut reach = to_light.length();
+        if let Some(cull) = p.shadow_cull.as_ref().filter(|_| p.cull) {
+            // Past the box where the tree is below the shadow slack nothing darkens the ray.
+            reach = reach.min(cull.reach.exit_lanes(&start, l));
+        }
+        let lit = hit & l.dot(n).ge(T::zero());
+        let (v, e) = soft_shadow(f, start, *l, reach, k, lit);
         stats.sdf_evals += e as u64 * lanes;
+        if let Some(slot) = seen.get_mut(i) {
+            *slot = Some(v);
+        }
         v
     };
     let mut colour = V3::<T>::splat(DVec3::ZERO);
@@ -205,7 +282,7 @@ fn shade<T: Real>(p: &Prepared<T>, pos: V3<T>, n: V3<T>, eye: V3<T>, hit: T::Mas
             None => continue,
         };
         if T::any(mask) {
-            let c = shade_material(m, lighting, pos, n, eye, occlusion, &mut shadow);
+            let c = shade_material(m, lighting, pos, n, ctx.origin, occlusion, &mut shadow);
             colour = V3::select(mask, c, colour);
         }
     }

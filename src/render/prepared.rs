@@ -54,6 +54,43 @@ pub struct Prepared<T: Real> {
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
     culling: Mutex<(Option<Arc<Variants<T>>>, FramePlanes)>,
+    /// Pruning and clipping of shadow rays, when the scene has shadows and finite bounds.
+    pub shadow_cull: Option<ShadowCull<T>>,
+}
+
+/// What shadow rays may skip. Soft shadows take the smallest `k·d/t` along the ray, with steps
+/// clamped to 0.5: wherever the tree is at least `slack = max(0.5, (longest ray + 0.5)/k)`, a
+/// point neither lowers that minimum below 1 (the visibility is clamped to 1) nor changes a
+/// step. So a shadow ray may stop where it leaves the box holding every point below the slack,
+/// and may march a tree without the children that are above the slack in the box between the
+/// tile's hit points and the light.
+pub struct ShadowCull<T: Real> {
+    /// The tree pruned per tile and light, for `slack`.
+    pub variants: Arc<Variants<T>>,
+    /// The box outside which the tree is at least the slack.
+    pub reach: Aabb,
+}
+
+impl<T: Real> ShadowCull<T> {
+    /// For `tree` (camera-relative) lit by `lighting` (light positions camera-relative too);
+    /// `None` without shadows or without finite bounds.
+    fn new(tree: &Sdf, lighting: &Lighting, previous: Option<&ShadowCull<T>>) -> Option<Self> {
+        let k = lighting.shadows?;
+        let mut span = tree.bounds();
+        for l in &lighting.lights {
+            span = span.union(&Aabb { min: l.pos, max: l.pos });
+        }
+        if !span.is_finite() || k.is_nan() || k <= 0.0 {
+            return None;
+        }
+        let longest = (span.max - span.min).length() + 0.5;
+        // A power of two, so that moving lights rarely change it (and the compiled variants).
+        let slack = 2f64.powi(((longest / k).max(0.5) * 1.001).log2().ceil() as i32);
+        if let Some(p) = previous.filter(|p| p.variants.slack() == slack) {
+            return Some(ShadowCull { variants: p.variants.clone(), reach: p.reach });
+        }
+        Some(ShadowCull { variants: Arc::new(Variants::new(tree, slack)), reach: tree.bounds_at(slack) })
+    }
 }
 
 /// Smallest tree (nodes after simplification) marched as ray streams. Measured on the 2-core
@@ -76,6 +113,7 @@ impl<T: Real> Prepared<T> {
         // Hits are accepted up to ε(t) outside the surface: widen the box by the largest ε.
         let (abs, rel) = scene.march.epsilon_terms(std::f64::consts::PI);
         let slack = abs + rel * scene.march.max_dist + 1e-6;
+        let shadow_cull = ShadowCull::new(&tree, &lighting, None);
         Prepared {
             scene: scene.clone(),
             dist: compile::<T>(&tree),
@@ -90,6 +128,7 @@ impl<T: Real> Prepared<T> {
             stream: T::LANES > 1 && tree.node_count() >= STREAM_MIN_NODES,
             cull: true,
             nodes: tree.node_count(),
+            shadow_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),
         }
@@ -125,6 +164,7 @@ impl<T: Real> Prepared<T> {
         for l in &mut lighting.lights {
             l.pos -= self.origin;
         }
+        self.shadow_cull = ShadowCull::new(&self.tree, &lighting, self.shadow_cull.as_ref());
         self.lighting = lighting;
         // Pruned variants stay valid: they depend on the tree, not on the camera.
         self.scene.camera = scene.camera;

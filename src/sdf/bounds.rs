@@ -72,6 +72,23 @@ impl Aabb {
     pub fn ray_interval_lanes<T: Real>(&self, o: DVec3, d: &V3<T>) -> (T, T) {
         self.clip_from::<T>(o).interval(d)
     }
+    /// Where rays `o + t·d` (an origin per lane) leave the box, for rays that start inside it or
+    /// never enter it (≤ 0 then); ∞ on a lane whose ray runs along an unbounded axis only.
+    #[inline]
+    pub fn exit_lanes<T: Real>(&self, o: &V3<T>, d: &V3<T>) -> T {
+        let mut exit = T::splat(f64::INFINITY);
+        let tiny = T::splat(1e-20);
+        for a in 0..3 {
+            if self.min[a] == f64::NEG_INFINITY && self.max[a] == f64::INFINITY {
+                continue;
+            }
+            let da = d.get(a);
+            let inv = T::one() / T::select(da.abs().lt(tiny), tiny, da);
+            let (ta, tb) = ((T::splat(self.min[a]) - o.get(a)) * inv, (T::splat(self.max[a]) - o.get(a)) * inv);
+            exit = exit.min(ta.max(tb));
+        }
+        exit
+    }
     /// The box's slabs relative to `o`, in lane type `T`: for clipping many rays from one origin.
     #[inline]
     pub fn clip_from<T: Real>(&self, o: DVec3) -> RayClip<T> {

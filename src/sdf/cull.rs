@@ -192,7 +192,7 @@ mod tests {
 
     /// The frustum x ≥ lo (with four more copies of the same plane).
     fn right_of(lo: f64) -> Frustum {
-        Frustum { planes: [Plane { n: DVec3::X, d: -lo }; 5] }
+        Frustum { planes: [Plane { n: DVec3::X, d: -lo }; 6] }
     }
 
     #[test]

@@ -15,6 +15,9 @@ pub struct Plane {
 }
 
 impl Plane {
+    /// The whole space (a slot of a [`Frustum`] that bounds nothing).
+    pub const EVERYWHERE: Plane = Plane { n: DVec3::ZERO, d: 1.0 };
+
     /// The plane through `apex` that contains directions `a` and `b`, oriented so that
     /// `apex + inside` is inside.
     pub fn through(apex: DVec3, a: DVec3, b: DVec3, inside: DVec3) -> Plane {
@@ -58,14 +61,28 @@ impl Plane {
 }
 
 /// The intersection of a few half-spaces: a tile's view frustum (four sides through the eye and
-/// the far plane at the largest marching distance).
+/// the far plane at the largest marching distance), or a box that shadow rays stay in.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frustum {
-    /// Its bounding half-spaces.
-    pub planes: [Plane; 5],
+    /// Its bounding half-spaces (unused slots are [`Plane::EVERYWHERE`]).
+    pub planes: [Plane; 6],
 }
 
 impl Frustum {
+    /// The box `b` as six half-spaces.
+    pub fn from_box(b: &Aabb) -> Frustum {
+        let side = |n: DVec3, d: f64| Plane { n, d };
+        Frustum {
+            planes: [
+                side(DVec3::X, -b.min.x),
+                side(DVec3::NEG_X, b.max.x),
+                side(DVec3::Y, -b.min.y),
+                side(DVec3::NEG_Y, b.max.y),
+                side(DVec3::Z, -b.min.z),
+                side(DVec3::NEG_Z, b.max.z),
+            ],
+        }
+    }
     /// Whether `b` lies outside (conservative: a box near an edge may be kept though it misses).
     #[inline]
     pub fn excludes(&self, b: &Aabb) -> bool {
@@ -86,6 +103,7 @@ impl Frustum {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lanes::V3;
 
     #[test]
     fn a_plane_keeps_what_crosses_it_and_moves_with_its_child() {
@@ -104,5 +122,25 @@ mod tests {
         assert!(!local.excludes(&Aabb { min: DVec3::new(-2.0, -0.1, -0.1), max: DVec3::new(-1.5, 0.1, 0.1) }));
         // Scaled by 4: x ≥ 1 is q.x ≥ 0.25.
         assert!(!p.into_scaled(4.0).excludes(&unit));
+    }
+
+    #[test]
+    fn a_box_as_planes_excludes_exactly_the_boxes_it_misses() {
+        let region = Frustum::from_box(&Aabb { min: DVec3::new(0.0, 0.0, 0.0), max: DVec3::new(2.0, 1.0, 1.0) });
+        let at = |x: f64| Aabb { min: DVec3::new(x, 0.2, 0.2), max: DVec3::new(x + 0.5, 0.8, 0.8) };
+        assert!(!region.excludes(&at(1.8)), "overlaps the region's end");
+        assert!(region.excludes(&at(2.1)), "lies past it");
+        assert!(region.excludes(&at(-0.6)), "lies before it");
+    }
+
+    #[test]
+    fn rays_leave_a_box_where_its_slabs_say() {
+        let b = Aabb::centered(DVec3::ONE);
+        let o = V3::<f64>::splat(DVec3::new(0.5, 0.0, 0.0));
+        let exit = |d: DVec3| b.exit_lanes(&o, &V3::splat(d.normalize()));
+        assert!((exit(DVec3::X) - 0.5).abs() < 1e-12);
+        assert!((exit(DVec3::NEG_X) - 1.5).abs() < 1e-12);
+        assert!((exit(DVec3::new(1.0, 1.0, 0.0)) - 0.5 * 2f64.sqrt()).abs() < 1e-12);
+        assert_eq!(Aabb::EVERYTHING.exit_lanes(&o, &V3::splat(DVec3::Y)), f64::INFINITY);
     }
 }

@@ -198,6 +198,10 @@ impl Sdf {
     pub fn bounds(&self) -> Aabb {
         bounds::of(self)
     }
+    /// The box holding every point where the function is below `level` (≥ 0).
+    pub fn bounds_at(&self, level: f64) -> Aabb {
+        bounds::level(self, level)
+    }
 }
 
 impl Primitive {
