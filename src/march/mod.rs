@@ -2,14 +2,18 @@
 //! settings it is the article's loop exactly (one ray); with `f32x8` or `f32x16` it marches a packet and
 //! retires lanes by mask; with `f64` and tight settings it is the reference.
 
+mod batch;
 mod cone;
 mod settings;
 mod state;
 mod stream;
+mod tile;
 
+pub use batch::{BATCH, BatchPacket, RayBatch};
 pub use cone::{CONE_COLS, CONE_TILE, CONES, TILE_H, TILE_W, cone_index, cone_starts};
 pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingsError, StepCap};
-pub use stream::{BATCH, RayBatch, StreamStats, march_stream};
+pub use stream::{StreamStats, march_stream};
+pub use tile::{Strategy, TileCost, TileMarcher};
 
 use state::LaneState;
 

@@ -8,41 +8,10 @@
 //! marched with. Refilling lanes costs scalar work every step, so the stream pays only where a
 //! packet evaluation is expensive (see the renderer's choice).
 
-use super::{LaneState, MarchParams};
+use super::{LaneState, MarchParams, RayBatch};
 use crate::compile::Eval;
 use crate::lanes::{MAX_LANES, Real, V3};
 use glam::DVec3;
-
-/// Most rays in one batch: a tile.
-pub const BATCH: usize = super::TILE_W * super::TILE_H;
-
-/// Rays to march, structure of arrays: inputs filled by the caller, outcomes written back.
-#[derive(Clone, Debug)]
-pub struct RayBatch<T: Real> {
-    /// Unit directions, one array per axis.
-    pub dir: [[T::Elem; BATCH]; 3],
-    /// Where each ray starts; after the march, where it stopped.
-    pub t: [T::Elem; BATCH],
-    /// End of each ray's interval: a miss once it is reached.
-    pub t1: [T::Elem; BATCH],
-    /// Steps each ray took (outcome).
-    pub steps: [T::Elem; BATCH],
-    /// 1 where the ray hit a surface, 0 elsewhere (outcome).
-    pub hit: [T::Elem; BATCH],
-    /// 1 where the ray was still marching at the step cap (outcome).
-    pub exhausted: [T::Elem; BATCH],
-    /// Indices of the rays to march, in order; rays not queued keep their inputs.
-    pub queue: [u16; BATCH],
-    /// Length of the queue.
-    pub queued: usize,
-}
-
-impl<T: Real> Default for RayBatch<T> {
-    fn default() -> Self {
-        let z = [T::Elem::default(); BATCH];
-        RayBatch { dir: [z; 3], t: z, t1: z, steps: z, hit: z, exhausted: z, queue: [0; BATCH], queued: 0 }
-    }
-}
 
 /// What a stream cost, and the rays it handed back unfinished.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -56,7 +25,8 @@ pub struct StreamStats {
     pub pending_count: usize,
 }
 
-/// Marches the queued rays of `batch` from `origin` and writes their outcomes into it.
+/// Marches the queued rays of `batch` from `origin` and writes their outcomes into it (the
+/// [`TileMarcher`](super::TileMarcher)'s stream strategy queues them).
 ///
 /// Idle lanes take new rays before every evaluation while the queue lasts. Once it is empty and
 /// no more than [`MarchParams::handoff`] lanes are still marching, those rays are handed back in

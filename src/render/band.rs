@@ -9,10 +9,8 @@ use super::packet::{Marched, PacketCtx, ShadowTrees, shade_packet};
 use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
-use crate::lanes::{MAX_LANES, Real, V3};
-use crate::march::{
-    CONE_TILE, CONES, MarchParams, MarchResult, RayBatch, TILE_W, cone_index, cone_starts, march, march_stream,
-};
+use crate::lanes::{Real, V3};
+use crate::march::{CONE_TILE, CONES, MarchParams, RayBatch, Strategy, TILE_W, TileMarcher, cone_index, cone_starts};
 use crate::sdf::{Aabb, Frustum, RayClip};
 use glam::DVec3;
 use std::time::Instant;
@@ -123,8 +121,6 @@ struct Band<'a, T: Real> {
     packets: PacketCtx<'a, T>,
     /// The camera-relative eye.
     origin: DVec3,
-    /// Settings for rays handed to the f32 closure.
-    single: MarchParams<f32>,
     /// The camera's and the bounds' constants in the lane type, converted once per band.
     dirs: LaneRays<T>,
     clip: Option<RayClip<T>>,
@@ -195,14 +191,11 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     let march_s = &p.scene.march;
     // Camera-relative: positions are offsets from the point the tree was compiled around.
     let origin = rays.eye - p.origin;
-    let mut single = MarchParams::<f32>::new(march_s, rays.pixel_angle);
-    single.bisect = ctx.params.bisect;
     let pw = packet_shape::<T>().0;
     let band = Band {
         p,
         packets: PacketCtx::new(p, V3::splat(origin), ctx.params, ctx.view),
         origin,
-        single,
         dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
         clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
         slack: ctx.cull.map_or(0.0, |(planes, _)| planes.slack()),
@@ -260,18 +253,14 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         }
         clock.lap(&mut stats, Phase::Cone);
         let batch = batch.get_or_insert_with(RayBatch::default);
-        if p.stream {
-            stream_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
-        } else {
-            packet_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
-        }
+        march_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
     }
     stats
 }
 
-/// The tile packet by packet, each marched until its last lane stops (or hands it back), the
-/// outcomes written to `b`; then the packets shaded.
-fn packet_tile<T: Real>(
+/// The tile's rays generated packet-wide into `b`, marched by the tile marcher (packets or one
+/// stream, as the tree's size chose), then shaded packet by packet.
+fn march_tile<T: Real>(
     band: &Band<'_, T>,
     tree: &Tree<'_, T>,
     tile: &Tile,
@@ -280,156 +269,31 @@ fn packet_tile<T: Real>(
     stats: &mut Stats,
     clock: &mut PhaseClock,
 ) {
-    let ctx = &band.packets;
-    for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
+    let mut rays = 0;
+    for corner in tile.packets::<T>(out.rows) {
         let (dir, t0, t1) = band.packet_rays(tile, corner, out.y0);
-        let valid = out.inside::<T>(corner);
-        let active = t0.lt(t1) & T::mask_from_bits(valid);
-        clock.lap(stats, Phase::Setup);
-        let mut res = if T::any(active) {
-            march(tree.dist, &ctx.origin, &dir, t0, t1, active, ctx.params)
-        } else {
-            MarchResult::nothing(t0)
-        };
-        if T::any(res.pending) {
-            finish_lanes(tree, &mut res, band.origin, &dir, t1, &band.single, stats);
-        }
-        stats.sdf_evals += res.evals as u64 * T::LANES as u64;
-        stats.lane_slots += res.evals as u64 * T::LANES as u64;
-        stats.node_evals += res.evals as u64 * T::LANES as u64 * tree.nodes;
-        b.put(k * T::LANES, &dir, &res);
-        clock.lap(stats, Phase::March);
-    }
-    shade_tile(band, tree, tile, b, false, out, stats, clock);
-}
-
-/// The tile as one ray stream: every ray generated packet-wide into `b`, the open ones marched
-/// with lane refill, the hand-backs finished one by one, then the packets shaded (their hits
-/// refined there).
-fn stream_tile<T: Real>(
-    band: &Band<'_, T>,
-    tree: &Tree<'_, T>,
-    tile: &Tile,
-    b: &mut RayBatch<T>,
-    out: &mut BandOut<'_>,
-    stats: &mut Stats,
-    clock: &mut PhaseClock,
-) {
-    let ctx = &band.packets;
-    b.queued = 0;
-    for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
-        let base = k * T::LANES;
-        let (dir, t0, t1) = band.packet_rays(tile, corner, out.y0);
-        b.put(base, &dir, &MarchResult::nothing(t0));
-        t1.write_lanes(&mut b.t1[base..]);
-        let open = T::bitmask(t0.lt(t1)) & out.inside::<T>(corner);
-        for i in (0..T::LANES).filter(|&i| open >> i & 1 == 1) {
-            b.queue[b.queued] = (base + i) as u16;
-            b.queued += 1;
-        }
+        b.start(rays, &dir, t0, t1, out.inside::<T>(corner));
+        rays += T::LANES;
     }
     clock.lap(stats, Phase::Setup);
-    let st = march_stream(tree.dist, &ctx.origin, b, ctx.params);
-    stats.sdf_evals += st.evals as u64 * T::LANES as u64;
-    stats.lane_slots += st.evals as u64 * T::LANES as u64;
-    stats.node_evals += st.evals as u64 * T::LANES as u64 * tree.nodes;
-    for &r in &st.pending[..st.pending_count] {
-        finish_ray(tree, b, r as usize, band.origin, &band.single, stats);
-    }
+    let strategy = if band.p.stream { Strategy::Stream } else { Strategy::Packets };
+    let marcher = TileMarcher {
+        dist: tree.dist,
+        single: tree.single,
+        origin: band.origin,
+        params: band.packets.params,
+        strategy,
+    };
+    let cost = marcher.march(b, rays);
+    stats.sdf_evals += cost.evals;
+    stats.lane_slots += cost.lane_slots;
+    stats.node_evals += cost.lane_slots * tree.nodes;
     clock.lap(stats, Phase::March);
-    shade_tile(band, tree, tile, b, true, out, stats, clock);
-}
-
-/// Shades the marched packets of `tile` from `b` (`refine`: their hits still need refining),
-/// with shadow rays marching the trees pruned for the tile's hits.
-#[allow(clippy::too_many_arguments)]
-fn shade_tile<T: Real>(
-    band: &Band<'_, T>,
-    tree: &Tree<'_, T>,
-    tile: &Tile,
-    b: &RayBatch<T>,
-    refine: bool,
-    out: &mut BandOut<'_>,
-    stats: &mut Stats,
-    clock: &mut PhaseClock,
-) {
-    let packets = tile.packets::<T>(out.rows).count();
-    let shadows = band.shadow_trees(&b.hit_box(packets * T::LANES, band.origin));
+    let shadows = band.shadow_trees(&b.hit_box(rays, band.origin));
     let ctx = band.packets.with_shadows(shadows.as_ref());
     clock.lap(stats, Phase::Shading);
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
-        let m = Marched { refine, ..Marched::from_batch(b, k * T::LANES, out.inside::<T>(corner)) };
+        let m = Marched::new(b.packet(k * T::LANES), out.inside::<T>(corner));
         shade_packet(&ctx, tree.dist, m, corner, out, stats, clock);
     }
-}
-
-/// Finishes ray `r`, handed back by the stream (refinement follows with its packet).
-fn finish_ray<T: Real>(
-    tree: &Tree<'_, T>,
-    b: &mut RayBatch<T>,
-    r: usize,
-    origin: DVec3,
-    params: &MarchParams<f32>,
-    stats: &mut Stats,
-) {
-    let dir = DVec3::new(b.dir[0][r].into(), b.dir[1][r].into(), b.dir[2][r].into());
-    let params = MarchParams { refine: false, bisect: 0, ..*params };
-    let (t, taken) = (b.t[r].into(), b.steps[r].into());
-    let Some(res) = finish_one(tree, origin, dir, (t, b.t1[r].into()), taken, &params, stats) else { return };
-    b.t[r] = T::Elem::from(res.t);
-    b.steps[r] = T::Elem::from((taken + res.steps as f64) as f32);
-    b.hit[r] = T::Elem::from(res.hit as u8 as f32);
-    b.exhausted[r] = T::Elem::from(res.exhausted as u8 as f32);
-}
-
-/// Marches one handed-back ray on with the f32 closure from `t.0` to `t.1`, with the steps it has
-/// left after `taken`; `None` when there is no f32 closure (no lane type hands rays back then).
-fn finish_one<T: Real>(
-    tree: &Tree<'_, T>,
-    origin: DVec3,
-    dir: DVec3,
-    (t0, t1): (f64, f64),
-    taken: f64,
-    params: &MarchParams<f32>,
-    stats: &mut Stats,
-) -> Option<MarchResult<f32>> {
-    let single = tree.single?;
-    let m = MarchParams { max_steps: params.max_steps.saturating_sub(taken as u32).max(1), ..*params };
-    let d = V3::new(dir.x as f32, dir.y as f32, dir.z as f32);
-    let res = march(single, &V3::<f32>::splat(origin), &d, t0 as f32, t1 as f32, true, &m);
-    stats.sdf_evals += res.evals as u64;
-    stats.lane_slots += res.evals as u64;
-    stats.node_evals += res.evals as u64 * tree.nodes;
-    Some(res)
-}
-
-/// Finishes the lanes a packet handed back, one at a time (see [`finish_one`]), and merges the
-/// outcome into the packet's result.
-fn finish_lanes<T: Real>(
-    tree: &Tree<'_, T>,
-    res: &mut MarchResult<T>,
-    origin: DVec3,
-    dir: &V3<T>,
-    t1: T,
-    params: &MarchParams<f32>,
-    stats: &mut Stats,
-) {
-    let mut t: [f64; MAX_LANES] = std::array::from_fn(|i| if i < T::LANES { res.t.lane(i) } else { 0.0 });
-    let mut steps: [f64; MAX_LANES] = std::array::from_fn(|i| if i < T::LANES { res.steps.lane(i) } else { 0.0 });
-    let (mut hit, mut exhausted) = (T::bitmask(res.hit), T::bitmask(res.exhausted));
-    let pending = T::bitmask(res.pending);
-    for i in (0..T::LANES).filter(|&i| pending >> i & 1 == 1) {
-        let Some(r) = finish_one(tree, origin, dir.lane(i), (t[i], t1.lane(i)), steps[i], params, stats) else {
-            return;
-        };
-        t[i] = r.t as f64;
-        steps[i] += r.steps as f64;
-        hit |= (r.hit as u32) << i;
-        exhausted |= (r.exhausted as u32) << i;
-    }
-    res.t = T::from_lanes(|i| t[i]);
-    res.steps = T::from_lanes(|i| steps[i]);
-    res.hit = T::mask_from_bits(hit);
-    res.exhausted = T::mask_from_bits(exhausted);
-    res.pending = T::mask_from_bits(0);
 }

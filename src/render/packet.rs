@@ -6,8 +6,7 @@ use super::frame::{heat, to_byte};
 use super::{Phase, Prepared, Stats, View};
 use crate::compile::{Eval, TileTree};
 use crate::lanes::{Real, V3};
-use crate::march::{MarchParams, MarchResult, RayBatch, refine_hits};
-use crate::sdf::Aabb;
+use crate::march::{BatchPacket, MarchParams};
 use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
 use glam::DVec3;
 
@@ -67,50 +66,13 @@ pub(crate) struct Marched<T: Real> {
     pub exhausted: T::Mask,
     /// Lanes inside the image, as bits.
     pub valid: u32,
-    /// Whether the hits still need refining (the stream leaves that to the shading).
-    pub refine: bool,
-}
-
-impl<T: Real> RayBatch<T> {
-    /// Writes a marched packet's directions and outcome at index `base`.
-    #[inline]
-    pub fn put(&mut self, base: usize, dir: &V3<T>, r: &MarchResult<T>) {
-        let flag = |m: T::Mask| T::select(m, T::one(), T::zero());
-        dir.x.write_lanes(&mut self.dir[0][base..]);
-        dir.y.write_lanes(&mut self.dir[1][base..]);
-        dir.z.write_lanes(&mut self.dir[2][base..]);
-        r.t.write_lanes(&mut self.t[base..]);
-        r.steps.write_lanes(&mut self.steps[base..]);
-        flag(r.hit).write_lanes(&mut self.hit[base..]);
-        flag(r.exhausted).write_lanes(&mut self.exhausted[base..]);
-    }
-    /// The box holding the hit points of the first `n` rays, seen from `origin` (empty if none).
-    pub fn hit_box(&self, n: usize, origin: DVec3) -> Aabb {
-        let mut b = Aabb { min: DVec3::INFINITY, max: DVec3::NEG_INFINITY };
-        for r in (0..n).filter(|&r| self.hit[r].into() > 0.5) {
-            let d = DVec3::new(self.dir[0][r].into(), self.dir[1][r].into(), self.dir[2][r].into());
-            let p = origin + d * self.t[r].into();
-            b = Aabb { min: b.min.min(p), max: b.max.max(p) };
-        }
-        b
-    }
 }
 
 impl<T: Real> Marched<T> {
-    /// The packet of `b` whose rays start at index `base`, its lanes in the image `valid`.
+    /// A packet read back from the tile's batch, its lanes in the image `valid`.
     #[inline]
-    pub fn from_batch(b: &RayBatch<T>, base: usize, valid: u32) -> Self {
-        let lanes = |a: &[T::Elem]| T::read_lanes(&a[base..]);
-        let half = T::splat(0.5);
-        Marched {
-            dir: V3::new(lanes(&b.dir[0]), lanes(&b.dir[1]), lanes(&b.dir[2])),
-            t: lanes(&b.t),
-            hit: lanes(&b.hit).gt(half),
-            steps: lanes(&b.steps),
-            exhausted: lanes(&b.exhausted).gt(half),
-            valid,
-            refine: true,
-        }
+    pub fn new(p: BatchPacket<T>, valid: u32) -> Self {
+        Marched { dir: p.dir, t: p.t, hit: p.hit, steps: p.steps, exhausted: p.exhausted, valid }
     }
 }
 
@@ -130,7 +92,7 @@ pub(crate) fn shade_packet<T: Real>(
     let (p, view) = (ctx.p, ctx.view);
     let march_s = &p.scene.march;
     let half = T::splat(0.5);
-    let (dir, mut t, hit, valid) = (m.dir, m.t, m.hit, m.valid);
+    let (dir, t, hit, valid) = (m.dir, m.t, m.hit, m.valid);
     let hits = T::bitmask(hit) & valid;
     stats.hits += hits.count_ones() as u64;
     stats.exhausted += (T::bitmask(m.exhausted) & valid).count_ones() as u64;
@@ -139,11 +101,6 @@ pub(crate) fn shade_packet<T: Real>(
     stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
     let mut shown = ctx.background;
     if hits != 0 {
-        if m.refine && (ctx.params.refine || ctx.params.bisect > 0) {
-            let evals = refine_hits(dist, &ctx.origin, &dir, &mut t, hit, ctx.params);
-            stats.sdf_evals += evals as u64 * T::LANES as u64;
-            clock.lap(stats, Phase::March);
-        }
         let pos = ctx.origin + dir * t;
         let mut nrm = V3::<T>::splat(DVec3::ZERO);
         if ctx.normals {

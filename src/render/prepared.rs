@@ -181,8 +181,6 @@ impl<T: Real> Prepared<T> {
         let rays = self.scene.camera.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
-        // A packet with one lane left hands it back: one f32 step costs less than an eight-wide one.
-        params.handoff = if self.single.is_some() { 1 } else { 0 };
         let mut culling = self.culling.lock().unwrap_or_else(PoisonError::into_inner);
         let (variants, planes) = &mut *culling;
         if self.cull {

@@ -1,0 +1,105 @@
+//! A tile's rays as a structure of arrays: what the renderer hands the marchers (directions and
+//! intervals) and what they hand back (where each ray stopped, its steps, hit and exhausted).
+
+use super::MarchResult;
+use crate::lanes::{Real, V3};
+use crate::sdf::Aabb;
+use glam::DVec3;
+
+/// Most rays in one batch: a tile.
+pub const BATCH: usize = super::TILE_W * super::TILE_H;
+
+/// Rays to march, structure of arrays: inputs filled by the caller, outcomes written back.
+#[derive(Clone, Debug)]
+pub struct RayBatch<T: Real> {
+    /// Unit directions, one array per axis.
+    pub dir: [[T::Elem; BATCH]; 3],
+    /// Where each ray starts; after the march, where it stopped.
+    pub t: [T::Elem; BATCH],
+    /// End of each ray's interval: a miss once it is reached (a ray with `t ≥ t1` is not marched).
+    pub t1: [T::Elem; BATCH],
+    /// Steps each ray took (outcome).
+    pub steps: [T::Elem; BATCH],
+    /// 1 where the ray hit a surface, 0 elsewhere (outcome).
+    pub hit: [T::Elem; BATCH],
+    /// 1 where the ray was still marching at the step cap (outcome).
+    pub exhausted: [T::Elem; BATCH],
+    /// The stream's queue: indices of the rays to march, in order.
+    pub queue: [u16; BATCH],
+    /// Length of the queue.
+    pub queued: usize,
+}
+
+impl<T: Real> Default for RayBatch<T> {
+    fn default() -> Self {
+        let z = [T::Elem::default(); BATCH];
+        RayBatch { dir: [z; 3], t: z, t1: z, steps: z, hit: z, exhausted: z, queue: [0; BATCH], queued: 0 }
+    }
+}
+
+/// One packet of a batch, read back.
+#[derive(Clone, Copy, Debug)]
+pub struct BatchPacket<T: Real> {
+    /// Ray directions.
+    pub dir: V3<T>,
+    /// Where each ray stopped.
+    pub t: T,
+    /// Lanes that hit.
+    pub hit: T::Mask,
+    /// Steps per lane.
+    pub steps: T,
+    /// Lanes that ran out of steps.
+    pub exhausted: T::Mask,
+}
+
+impl<T: Real> RayBatch<T> {
+    /// Sets the packet at `base` to rays `dir` over `[t0, t1)`, lanes outside `open` (bits) given
+    /// an empty interval; outcomes cleared.
+    #[inline]
+    pub fn start(&mut self, base: usize, dir: &V3<T>, t0: T, t1: T, open: u32) {
+        let none = T::mask_splat(false);
+        let cleared = MarchResult { t: t0, hit: none, steps: T::zero(), exhausted: none, evals: 0, pending: none };
+        self.put(base, dir, &cleared);
+        T::select(T::mask_from_bits(open), t1, t0).write_lanes(&mut self.t1[base..]);
+    }
+    /// Writes a marched packet's directions and outcome at index `base`.
+    #[inline]
+    pub fn put(&mut self, base: usize, dir: &V3<T>, r: &MarchResult<T>) {
+        let flag = |m: T::Mask| T::select(m, T::one(), T::zero());
+        dir.x.write_lanes(&mut self.dir[0][base..]);
+        dir.y.write_lanes(&mut self.dir[1][base..]);
+        dir.z.write_lanes(&mut self.dir[2][base..]);
+        r.t.write_lanes(&mut self.t[base..]);
+        r.steps.write_lanes(&mut self.steps[base..]);
+        flag(r.hit).write_lanes(&mut self.hit[base..]);
+        flag(r.exhausted).write_lanes(&mut self.exhausted[base..]);
+    }
+    /// The packet whose rays start at index `base`.
+    #[inline]
+    pub fn packet(&self, base: usize) -> BatchPacket<T> {
+        let lanes = |a: &[T::Elem]| T::read_lanes(&a[base..]);
+        let half = T::splat(0.5);
+        BatchPacket {
+            dir: V3::new(lanes(&self.dir[0]), lanes(&self.dir[1]), lanes(&self.dir[2])),
+            t: lanes(&self.t),
+            hit: lanes(&self.hit).gt(half),
+            steps: lanes(&self.steps),
+            exhausted: lanes(&self.exhausted).gt(half),
+        }
+    }
+    /// The end of each ray's interval in the packet at `base`.
+    #[inline]
+    pub fn t1_lanes(&self, base: usize) -> T {
+        T::read_lanes(&self.t1[base..])
+    }
+    /// The box holding the hit points of the first `n` rays, seen from `origin` (empty if none).
+    pub fn hit_box(&self, n: usize, origin: DVec3) -> Aabb {
+        let mut b = Aabb { min: DVec3::INFINITY, max: DVec3::NEG_INFINITY };
+        for r in (0..n).filter(|&r| self.hit[r].into() > 0.5) {
+            let d = DVec3::new(self.dir[0][r].into(), self.dir[1][r].into(), self.dir[2][r].into());
+            let p = origin + d * self.t[r].into();
+            b = Aabb { min: b.min.min(p), max: b.max.max(p) };
+        }
+        b
+    }
+}

@@ -1,0 +1,129 @@
+//! One march suite, run against every strategy and lane type: a tile's rays marched by the
+//! [`TileMarcher`] packet by packet and as a stream, in f32, f32x8 and f32x16, must give every ray
+//! the outcome the one-lane f32 marcher gives it (hit or miss, exhaustion, the hit point), keep the
+//! step cap, keep their masks consistent and never produce NaN. The scenes are every node kind of the catalogue, seen through a camera,
+//! under the article's settings and under octomarch's defaults.
+
+mod common;
+
+use common::catalogue;
+use octomarch::compile::compile;
+use octomarch::march::{BATCH, MarchParams, MarchSettings, RayBatch, StepCap, Strategy, TileMarcher};
+use octomarch::sdf::{Sdf, simplify};
+use octomarch::{Camera, DVec3, Real, V3, f32x8, f32x16};
+
+/// Outcome of one ray: hit, exhausted, steps, t.
+type Outcome = (bool, bool, u32, f64);
+
+const W: usize = 64;
+const H: usize = BATCH / W;
+
+/// The tile of `W × H` rays through the middle of a 160×90 view of `tree` from `eye`, marched with
+/// lane type `T` and `strategy`.
+fn march_tile<T: Real>(tree: &Sdf, eye: DVec3, s: &MarchSettings, strategy: Strategy) -> Vec<Outcome> {
+    let dist = compile::<T>(tree);
+    let single = compile::<f32>(tree);
+    let rays = Camera::look_at(eye, DVec3::ZERO, 40.0).rays(160, 90);
+    let params = MarchParams::<T>::new(s, rays.pixel_angle);
+    let mut b = RayBatch::<T>::default();
+    let (pw, ph) = match T::LANES {
+        16 => (4, 4),
+        8 => (4, 2),
+        _ => (1, 1),
+    };
+    // Packets row by row; lane i of a packet is pixel (i % pw, i / pw) of its footprint.
+    let mut order = Vec::new();
+    for py in (0..H).step_by(ph) {
+        for px in (0..W).step_by(pw) {
+            let base = order.len();
+            let pixel = |i: usize| (48 + px + i % pw, 41 + py + i / pw);
+            let dir = V3::<T>::from_lanes(|i| {
+                let (x, y) = pixel(i);
+                rays.dir(x as f64, y as f64)
+            });
+            b.start(base, &dir, T::splat(s.min_dist), T::splat(s.max_dist), T::LANE_BITS);
+            order.extend((0..T::LANES).map(pixel));
+        }
+    }
+    let marcher = TileMarcher { dist: &dist, single: Some(&single), origin: eye, params: &params, strategy };
+    marcher.march(&mut b, order.len());
+    let mut out = vec![(false, false, 0, 0.0); W * H];
+    for (r, &(x, y)) in order.iter().enumerate() {
+        let flag = |v: T::Elem| v.into() > 0.5;
+        out[(y - 41) * W + x - 48] = (flag(b.hit[r]), flag(b.exhausted[r]), b.steps[r].into() as u32, b.t[r].into());
+    }
+    out
+}
+
+fn check_invariants(name: &str, how: &str, s: &MarchSettings, rays: &[Outcome]) {
+    for (i, &(hit, exhausted, steps, t)) in rays.iter().enumerate() {
+        assert!(!t.is_nan(), "{name} {how} ray {i}: NaN t");
+        assert!(steps <= s.max_steps, "{name} {how} ray {i}: {steps} steps past the cap {}", s.max_steps);
+        if exhausted {
+            assert_eq!(steps, s.max_steps, "{name} {how} ray {i}: exhausted before the cap");
+        }
+        if s.step_cap == StepCap::Miss {
+            assert!(!(hit && exhausted), "{name} {how} ray {i}: a miss-at-cap ray both hit and exhausted");
+        }
+        if !hit && !exhausted {
+            assert!(t >= s.max_dist * (1.0 - 1e-6), "{name} {how} ray {i}: stopped at {t} without a hit");
+        }
+    }
+}
+
+#[test]
+fn every_strategy_and_lane_type_gives_each_ray_the_one_lane_outcome() {
+    let article = MarchSettings {
+        max_steps: 255,
+        epsilon: 1e-4,
+        epsilon_mode: octomarch::march::EpsilonMode::Absolute,
+        omega: 1.0,
+        step_cap: StepCap::Miss,
+        refine: false,
+        max_dist: 20.0,
+        ..MarchSettings::default()
+    };
+    let defaults = MarchSettings { max_dist: 20.0, ..MarchSettings::default() };
+    let eye = DVec3::new(2.5, 1.5, 4.0);
+    let (mut rays, mut differ) = (0usize, 0usize);
+    for (name, sdf) in catalogue() {
+        let tree = simplify(&sdf);
+        for (settings_name, s) in [("article", &article), ("defaults", &defaults)] {
+            let oracle = march_tile::<f32>(&tree, eye, s, Strategy::Packets);
+            check_invariants(name, settings_name, s, &oracle);
+            let runs = [
+                ("f32 stream", march_tile::<f32>(&tree, eye, s, Strategy::Stream)),
+                ("f32x8 packets", march_tile::<f32x8>(&tree, eye, s, Strategy::Packets)),
+                ("f32x8 stream", march_tile::<f32x8>(&tree, eye, s, Strategy::Stream)),
+                ("f32x16 packets", march_tile::<f32x16>(&tree, eye, s, Strategy::Packets)),
+                ("f32x16 stream", march_tile::<f32x16>(&tree, eye, s, Strategy::Stream)),
+            ];
+            for (how, got) in &runs {
+                let how = format!("{settings_name} {how}");
+                check_invariants(name, &how, s, got);
+                for (i, (a, b)) in oracle.iter().zip(got).enumerate() {
+                    rays += 1;
+                    // The same arithmetic per ray, so the same hit, exhaustion and hit point. A
+                    // packet's last lane resumes on the f32 closure from its last safe point with
+                    // a fresh over-relaxation, so its step count (and where a miss ends, past
+                    // max_dist) may differ; one lane never hands back, so f32 runs agree exactly.
+                    // Only warps' sin/cos differ between f32 and `wide`, in the last bits.
+                    let near = |x: f64, y: f64| (x - y).abs() <= 1e-4 * (1.0 + x.abs());
+                    let same = a.0 == b.0
+                        && a.1 == b.1
+                        && (!a.0 || near(a.3, b.3))
+                        && (!how.contains("f32 ") || (a.2 == b.2 && a.3 == b.3));
+                    if !same {
+                        differ += 1;
+                        assert!(
+                            matches!(name, "twist" | "bend"),
+                            "{name} {how} ray {i}: {b:?}, one-lane f32 marcher {a:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{rays} rays compared, {differ} differ (warps only)");
+    assert!(differ * 1000 <= rays, "{differ} of {rays} rays differ");
+}
