@@ -9,6 +9,19 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 pub use wide::{f32x8, f32x16};
 
+/// The set bits of a lane mask's [`bitmask`](Real::bitmask), lowest first: visits only the lanes
+/// that are set (a loop over every lane testing bits costs a branch per lane, every step).
+#[inline]
+pub fn set_lanes(mut bits: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (bits != 0).then(|| {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            i
+        })
+    })
+}
+
 /// Most lanes any lane type has: the size of per-lane scratch arrays.
 pub const MAX_LANES: usize = 16;
 

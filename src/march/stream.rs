@@ -10,7 +10,7 @@
 
 use super::{LaneState, MarchParams, RayBatch};
 use crate::compile::Eval;
-use crate::lanes::{MAX_LANES, Real, V3};
+use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use glam::DVec3;
 
 /// What a stream cost, and the rays it handed back unfinished.
@@ -62,7 +62,7 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
             let live = T::bitmask(s.active);
             s.t = s.safe_t();
             store(batch, &slot, live, &s);
-            for i in (0..T::LANES).filter(|&i| live >> i & 1 == 1) {
+            for i in set_lanes(live) {
                 stats.pending[stats.pending_count] = slot[i] as u16;
                 stats.pending_count += 1;
             }
@@ -89,7 +89,7 @@ fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; MAX_LANES], lanes: u32, s:
     s.steps.write_lanes(&mut steps);
     let (hit, exhausted) = (T::bitmask(s.hit), T::bitmask(s.exhausted));
     let flag = |bits: u32, i: usize| T::Elem::from((bits >> i & 1) as f32);
-    for i in (0..T::LANES).filter(|&i| lanes >> i & 1 == 1) {
+    for i in set_lanes(lanes) {
         let r = slot[i];
         b.t[r] = t[i];
         b.steps[r] = steps[i];
@@ -109,7 +109,7 @@ fn refill<T: Real>(
 ) -> ([[T::Elem; MAX_LANES]; 5], u32) {
     let mut g = [[T::Elem::default(); MAX_LANES]; 5];
     let mut got = 0;
-    for i in (0..T::LANES).filter(|&i| idle >> i & 1 == 1) {
+    for i in set_lanes(idle) {
         if *next >= b.queued {
             break;
         }

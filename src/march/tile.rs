@@ -6,7 +6,7 @@
 
 use super::{MarchParams, MarchResult, RayBatch, march, march_stream, refine_hits};
 use crate::compile::Eval;
-use crate::lanes::{MAX_LANES, Real, V3};
+use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use glam::DVec3;
 
 /// How a tile's rays share the lanes.
@@ -169,7 +169,7 @@ impl<T: Real> TileMarcher<'_, T> {
         let mut steps: [f64; MAX_LANES] = std::array::from_fn(|i| if i < T::LANES { res.steps.lane(i) } else { 0.0 });
         let (mut hit, mut exhausted) = (T::bitmask(res.hit), T::bitmask(res.exhausted));
         let pending = T::bitmask(res.pending);
-        for i in (0..T::LANES).filter(|&i| pending >> i & 1 == 1) {
+        for i in set_lanes(pending) {
             let Some(r) = self.finish_one(dir.lane(i), (t[i], t1.lane(i)), steps[i], true, cost) else { return };
             t[i] = r.t as f64;
             steps[i] += r.steps as f64;

@@ -5,7 +5,7 @@ use super::band::{BandOut, PhaseClock, packet_shape};
 use super::frame::{heat, to_byte};
 use super::{Phase, Prepared, Stats, View};
 use crate::compile::{Eval, TileTree};
-use crate::lanes::{Real, V3};
+use crate::lanes::{Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
 use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
 use glam::DVec3;
@@ -160,7 +160,7 @@ fn store_rows<T: Real, E: Copy, const N: usize>(
             }
         }
     } else {
-        for i in (0..T::LANES).filter(|&i| valid >> i & 1 == 1) {
+        for i in set_lanes(valid) {
             let first = ((corner.1 + i / pw) * width + corner.0 + i % pw) * N;
             buf[first..first + N].copy_from_slice(&lane(i));
         }
