@@ -9,16 +9,36 @@ use octomarch::{Outputs, RenderOptions, load_scene, render};
 /// (scene, largest hit mismatch, smallest PSNR in dB, why the bound is what it is)
 const CASES: &[(&str, f64, f64, &str)] = &[
     ("far_from_origin", 0.0005, 45.0, "camera-relative evaluation keeps f32 precision 1e5 units out"),
-    ("grazing_floor", 0.01, 25.0, "the horizon row: rays reaching the step cap keep their best point"),
+    ("grazing_floor", 0.0005, 60.0, "horizon rays at the step cap close in on the floor by secant and bisection"),
     ("inside_solid", 0.0, 60.0, "every ray starts inside and hits at t = 0"),
-    ("planet", 0.005, 32.0, "the horizon row again; the surface itself is resolved"),
+    ("planet", 0.0005, 44.0, "the horizon row again, converged the same way"),
     ("stretched", 0.0005, 55.0, "the 1000:1 bound is loose but safe"),
     ("thin_shell", 0.0005, 42.0, "the rim is 1/1000 thick"),
     ("tiny_blends", 0.0005, 48.0, "k = 1e-6 blends behave like plain CSG"),
     ("tiny_far_sphere", 0.0005, 60.0, "a few pixels across"),
-    ("twist_bend", 0.0005, 45.0, "local Lipschitz correction of the warps"),
+    ("twist_bend", 0.0005, 45.0, "local Lipschitz correction of the warps, raised to the box distance far away"),
     ("union400", 0.0005, 42.0, "the hierarchy skips far children exactly"),
+    // Not yet within 0.1 %: the min-factor bound of a 1000:1 scale is below ε within ~1000 ε of
+    // the disc's rim, so rays that pass the rim closely stop there (a ring of phantom pixels).
+    ("disc_needle", 0.02, 24.0, "non-uniform scales 1000:1 at their rims (known phantom ring)"),
 ];
+
+/// Issue regression: nested twists and a bend under smooth blends, default settings. Background
+/// rays used to crawl to the step cap and come back as hits (82.6 % mismatch, 11.9 dB, 424 steps
+/// a ray); with the far-field bound of warps and the cap's hit rule they cost a few steps.
+#[test]
+fn warped_blends_neither_crawl_nor_turn_capped_rays_into_hits() {
+    let opts = RenderOptions::new(320, 180).with_outputs(Outputs::ALL);
+    let path = format!("{}/tests/scenes/capped_warps.rhai", env!("CARGO_MANIFEST_DIR"));
+    let scene = load_scene(&path, 0.0).unwrap();
+    let frame = render(&scene, &opts);
+    let e = compare(&frame, &render_reference(&scene, &opts));
+    let steps = frame.stats.steps_per_ray();
+    eprintln!("capped_warps: mismatch {:.4} %, {:.1} dB, {steps:.1} steps a ray", e.hit_mismatch * 100.0, e.psnr_db);
+    assert!(e.hit_mismatch <= 0.001, "hit mismatch {:.4} %", e.hit_mismatch * 100.0);
+    assert!(e.psnr_db >= 40.0, "PSNR {:.1} dB", e.psnr_db);
+    assert!(steps <= 64.0, "{steps:.1} steps a ray");
+}
 
 #[test]
 fn every_stress_scene_renders_cleanly_within_its_bound() {

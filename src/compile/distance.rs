@@ -88,20 +88,38 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
         }
         Node::Twist { child, k } => {
             let (f, k) = (node::<T>(child), *k);
-            Box::new(move |p| {
+            let warped = move |p: &V3<T>| {
                 let (q, rho) = twist_point(*p, k);
                 warp_correct(f(&q), rho, k)
-            })
+            };
+            with_far_field(s, warped)
         }
         Node::Bend { child, k } => {
             let (f, k) = (node::<T>(child), *k);
-            Box::new(move |p| {
+            let warped = move |p: &V3<T>| {
                 let (q, rho) = bend_point(*p, k);
                 warp_correct(f(&q), rho, k)
-            })
+            };
+            with_far_field(s, warped)
         }
         Node::Material { child, .. } => node(child),
     }
+}
+
+/// A warp's distance, raised to the distance to the warp's own bounding box where that is larger.
+///
+/// The warp's correction divides by a Jacobian bound that grows with the radius, so far from the
+/// shape (and more so under nesting) its steps shrink without limit and rays crawl. Outside the
+/// box the true distance is at least the distance to the box, so `max(warped, box)` is still a
+/// lower bound, 1-Lipschitz, with the same sign (inside the box the box term is negative and never
+/// above a valid bound of the interior), and far away it steps like the box does.
+fn with_far_field<T: Real>(s: &Sdf, warped: impl Fn(&V3<T>) -> T + Send + Sync + 'static) -> Eval<T> {
+    let b = s.bounds();
+    if !b.is_finite() || b.is_empty() {
+        return Box::new(warped);
+    }
+    let (c, h) = (V3::<T>::splat(b.center()), V3::<T>::splat(b.half_extents()));
+    Box::new(move |p| warped(p).max(box_distance(*p - c, h)))
 }
 
 fn primitive<T: Real>(p: &Primitive) -> Eval<T> {

@@ -15,6 +15,7 @@ pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingsError, StepCa
 pub use stream::{StreamStats, march_stream};
 pub use tile::{Strategy, TileCost, TileMarcher};
 
+pub use state::CAP_HIT_FACTOR;
 use state::LaneState;
 
 use crate::compile::Eval;
@@ -137,7 +138,8 @@ pub fn march<T: Real>(
             return MarchResult { t, hit, steps, exhausted: T::mask_splat(false), evals, pending };
         }
     }
-    s.retire_capped(s.active, m);
+    let capped = s.active;
+    evals += s.retire_capped(f, (origin, dir), capped, m);
     let mut t = s.t;
     if (m.refine || m.bisect > 0) && T::any(s.hit) {
         evals += refine_hits(f, origin, dir, &mut t, s.hit, m);

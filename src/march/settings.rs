@@ -25,7 +25,8 @@ pub enum NormalMode {
 pub enum StepCap {
     /// A miss (the article's).
     Miss,
-    /// A hit at the best point seen (smallest d/t), if within a pixel footprint of the surface.
+    /// A hit at the best point seen (smallest d/t) if its distance is within
+    /// [`CAP_HIT_FACTOR`](super::CAP_HIT_FACTOR) hit thresholds of the surface, else a miss.
     Best,
 }
 

@@ -3,7 +3,14 @@
 //! drive this, so a ray's arithmetic does not depend on which marcher or lane carried it.
 
 use super::{MarchParams, StepCap};
-use crate::lanes::Real;
+use crate::compile::Eval;
+use crate::lanes::{Real, V3};
+
+/// How far from the surface, in hit thresholds ε(t), the best candidate of a ray at the step cap
+/// may lie and still count as a hit. A ray that grazes a surface for hundreds of steps ends within
+/// a few ε of it; one that merely crawled (warps, extreme scales) ends far from any surface, and
+/// must not become a hit.
+pub const CAP_HIT_FACTOR: f64 = 4.0;
 
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]
@@ -101,17 +108,57 @@ impl<T: Real> LaneState<T> {
         self.active = active & !h & !(ok & self.t.ge(self.t1));
     }
 
-    /// Retires the lanes of `capped` (still marching at the step cap): with [`StepCap::Best`] the
-    /// best candidate becomes a hit if it lies within a pixel's footprint of the surface.
+    /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet
+    /// evaluations spent. With [`StepCap::Best`] the best candidate becomes a hit only if it is
+    /// one, within [`CAP_HIT_FACTOR`] hit thresholds of the surface. A ray that grazes a surface
+    /// closes in on it geometrically, too slowly for any cap; so where the last two distances,
+    /// extrapolated linearly, reach zero before the ray's end, the point just past that root is
+    /// evaluated, and if it is inside, the sign change is bisected onto the surface: a hit (a sign
+    /// change along the ray is a surface the ray really crosses). Every other capped ray is a miss.
     #[inline]
-    pub fn retire_capped(&mut self, capped: T::Mask, m: &MarchParams<T>) {
+    pub fn retire_capped(&mut self, f: &Eval<T>, ray: (&V3<T>, &V3<T>), capped: T::Mask, m: &MarchParams<T>) -> u32 {
         self.active = self.active & !capped;
         self.exhausted = self.exhausted | capped;
-        if m.step_cap == StepCap::Best {
-            let near = capped & self.best_err.lt(m.pixel_angle);
-            self.t = T::select(near, self.best_t, self.t);
-            self.hit = self.hit | near;
+        if m.step_cap != StepCap::Best {
+            return 0;
         }
+        let d = self.best_err * self.best_t.max(T::splat(1e-30));
+        let near = capped & d.lt(T::splat(CAP_HIT_FACTOR) * m.epsilon(self.best_t));
+        let last_t = self.t;
+        self.t = T::select(near, self.best_t, self.t);
+        self.hit = self.hit | near;
+        let grazing = capped & !near & self.prev_step.gt(T::zero());
+        if !T::any(grazing) {
+            return 0;
+        }
+        let (origin, dir) = ray;
+        let at = |t: T| f(&(*origin + *dir * t));
+        let d_last = at(last_t);
+        let slope = (self.prev_d - d_last) / self.prev_step;
+        let root = last_t + d_last / slope.max(T::splat(1e-30));
+        let beyond = root + (root - last_t) * T::splat(0.25) + m.epsilon(root);
+        let tried = grazing & slope.gt(T::zero()) & d_last.gt(T::zero()) & beyond.lt(self.t1);
+        if !T::any(tried) {
+            return 1;
+        }
+        let bracket = tried & at(beyond).lt(T::zero());
+        let mut evals = 2;
+        if T::any(bracket) {
+            let (mut lo, mut hi) = (last_t, beyond);
+            for _ in 0..32 {
+                let mid = (lo + hi) * T::splat(0.5);
+                let inside = at(mid).lt(T::zero());
+                evals += 1;
+                hi = T::select(inside, mid, hi);
+                lo = T::select(inside, lo, mid);
+                if !T::any(bracket & (hi - lo).gt(m.epsilon(lo))) {
+                    break;
+                }
+            }
+            self.t = T::select(bracket, lo, self.t);
+            self.hit = self.hit | bracket;
+        }
+        evals
     }
 
     /// The last point known safe for the active lanes (after an over-relaxed step `t` may lie

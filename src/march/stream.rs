@@ -72,7 +72,7 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
         stats.evals += 1;
         let capped = s.active & s.steps.ge(max_steps);
         if T::any(capped) {
-            s.retire_capped(capped, m);
+            stats.evals += s.retire_capped(f, (origin, &dir), capped, m);
         }
     }
     stats

@@ -25,6 +25,11 @@ pub const BUILTIN_SCENES: &[(&str, &str, &str)] = &[
     ),
     ("stress/inside_solid", "stress: the camera inside a solid", include_str!("../../scenes/stress/inside_solid.rhai")),
     (
+        "stress/disc_needle",
+        "stress: a disc and a needle scaled 1000:1",
+        include_str!("../../scenes/stress/disc_needle.rhai"),
+    ),
+    (
         "stress/planet",
         "stress: a planet of radius 1e4 under the camera",
         include_str!("../../scenes/stress/planet.rhai"),

@@ -176,10 +176,11 @@ pub(super) fn level(s: &Sdf, l: f64) -> Aabb {
         }
         Node::Round { child, r } => level(child, l + r),
         Node::Shell { child, thickness } => level(child, l + thickness),
-        Node::Twist { child, .. } | Node::Bend { child, .. } if l > 0.0 => {
-            // Above level 0 the warp's correction depends on the radius: stay unbounded.
-            let _ = child;
-            Aabb::EVERYTHING
+        Node::Twist { .. } | Node::Bend { .. } if l > 0.0 => {
+            // The compiled warp is at least the distance to its level-0 box (its far field), so
+            // it stays below l only within l of that box; unbounded boxes stay unbounded.
+            let b = level(s, 0.0);
+            if b.is_finite() { b.expand(l) } else { Aabb::EVERYTHING }
         }
         Node::Twist { child, .. } => {
             let b = level(child, 0.0);
