@@ -86,6 +86,21 @@ fn bench_json_reports_backends_and_ratios() {
 }
 
 #[test]
+fn render_backend_reference_draws_the_ground_truth() {
+    let d = tempdir("reference");
+    let fast = octomarch(&["render", "part4", "--size", "64x36", "-o", "fast.png"], &d);
+    let truth =
+        octomarch(&["render", "part4", "--size", "64x36", "--backend", "reference", "-o", "ref.png", "--json"], &d);
+    assert!(fast.status.success() && truth.status.success(), "{}", String::from_utf8_lossy(&truth.stderr));
+    assert_eq!(json(&truth)["backend"], "reference");
+    let (a, b) = (std::fs::read(d.join("fast.png")).unwrap(), std::fs::read(d.join("ref.png")).unwrap());
+    assert!(!a.is_empty() && !b.is_empty());
+    let bad = octomarch(&["render", "part4", "--backend", "exact"], &d);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("scalar, simd or reference"));
+}
+
+#[test]
 fn bench_takes_a_list_of_backends() {
     let d = tempdir("bench_list");
     let out = octomarch(&["bench", "part1", "--size", "32x18", "--frames", "1", "--backends", "simd", "--json"], &d);
@@ -171,6 +186,8 @@ fn error_pareto_and_check_json_fields() {
         assert!(v.get(f).is_some(), "error --json lacks {f}: {v}");
     }
     assert!(v["psnr_db"].as_f64().unwrap() > 30.0);
+    assert_eq!(v["reference_exhausted"].as_u64(), Some(0), "part 4's reference resolves every pixel: {v}");
+    assert!(v["hit_mismatch_resolved"].as_f64().is_some());
     assert!(d.join("err.png").exists());
 
     let out = octomarch(&["pareto", "part4", "--size", "32x18", "--repeats", "1", "-o", "par", "--json"], &d);

@@ -1,5 +1,6 @@
 //! Error of a frame against the reference frame.
 
+use super::reference::REFERENCE_MAX_STEPS;
 use crate::render::Frame;
 
 /// How far a frame is from the reference.
@@ -13,6 +14,11 @@ pub struct ErrorReport {
     pub psnr_db: f64,
     /// Largest absolute channel difference, in [0, 1].
     pub max_abs_err: f64,
+    /// Pixels whose reference ray reached the reference's own step cap: where the reference is
+    /// unsure (shown yellow in the error picture).
+    pub reference_exhausted: u64,
+    /// Hit mismatch over the pixels the reference resolved (not counting `reference_exhausted`).
+    pub hit_mismatch_resolved: f64,
 }
 
 /// Compares `test` with `reference` (same size).
@@ -24,7 +30,12 @@ pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
         "comparing frames needs their depth: render with Outputs::ALL"
     );
     let (mut mismatch, mut both, mut depth_se) = (0usize, 0usize, 0.0f64);
+    let (mut unsure, mut unsure_mismatch) = (0u64, 0usize);
     for i in 0..n {
+        if reference_unsure(reference, i) {
+            unsure += 1;
+            unsure_mismatch += (test.is_hit(i) != reference.is_hit(i)) as usize;
+        }
         match (test.is_hit(i), reference.is_hit(i)) {
             (true, true) => {
                 let r = reference.depth[i] as f64;
@@ -50,15 +61,24 @@ pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
         depth_rel_rmse: if both > 0 { (depth_se / both as f64).sqrt() } else { 0.0 },
         psnr_db: if mse == 0.0 { f64::INFINITY } else { 10.0 * (255.0 * 255.0 / mse).log10() },
         max_abs_err: max as f64 / 255.0,
+        reference_exhausted: unsure,
+        hit_mismatch_resolved: (mismatch - unsure_mismatch) as f64 / (n as u64 - unsure).max(1) as f64,
     }
 }
 
+/// Whether the reference's ray at pixel `i` ran to the reference's step cap.
+fn reference_unsure(reference: &Frame, i: usize) -> bool {
+    reference.steps.get(i).is_some_and(|&s| s as u32 >= REFERENCE_MAX_STEPS)
+}
+
 /// An error picture: the colour difference amplified 8× in grey; red where only the reference
-/// hits (a missed surface), blue where only the frame hits (a phantom surface).
+/// hits (a missed surface), blue where only the frame hits (a phantom surface), yellow where the
+/// reference itself ran out of steps (unsure).
 pub fn error_image(test: &Frame, reference: &Frame) -> Vec<u8> {
     let mut out = vec![0u8; test.rgba.len()];
     for i in 0..test.depth.len() {
         let px = match (test.is_hit(i), reference.is_hit(i)) {
+            _ if reference_unsure(reference, i) => [255, 220, 0],
             (false, true) => [255, 0, 0],
             (true, false) => [0, 96, 255],
             _ => {

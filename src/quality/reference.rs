@@ -5,10 +5,13 @@ use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::Scene;
 
+/// The reference's step cap: its rays that reach it are reported as unresolved.
+pub const REFERENCE_MAX_STEPS: u32 = 20_000;
+
 /// Reference march settings for a scene's own settings (its distance range is kept).
 pub fn reference_settings(s: &MarchSettings) -> MarchSettings {
     MarchSettings {
-        max_steps: 20_000,
+        max_steps: REFERENCE_MAX_STEPS,
         epsilon: 1e-3,
         epsilon_mode: EpsilonMode::Pixel,
         min_dist: s.min_dist,

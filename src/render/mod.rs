@@ -24,6 +24,9 @@ pub enum Backend {
     /// Packets of rays: [`SimdLanes`](crate::SimdLanes) (sixteen lanes with AVX-512, eight
     /// elsewhere).
     Simd,
+    /// The f64 reference renderer ([`render_reference`](crate::quality::render_reference)): the
+    /// ground truth the others are measured against, slow.
+    Reference,
 }
 
 impl Backend {
@@ -32,6 +35,7 @@ impl Backend {
         match self {
             Backend::Scalar => "scalar",
             Backend::Simd => "simd",
+            Backend::Reference => "reference",
         }
     }
 }
@@ -104,6 +108,7 @@ pub fn render_into(scene: &Scene, opts: &RenderOptions, frame: &mut Frame) {
     match opts.backend {
         Backend::Scalar => Prepared::<f32>::new(scene).render_into(opts, frame),
         Backend::Simd => Prepared::<SimdLanes>::new(scene).render_into(opts, frame),
+        Backend::Reference => *frame = crate::quality::render_reference(scene, opts),
     }
     frame.stats.ms = start.elapsed().as_secs_f64() * 1e3;
 }

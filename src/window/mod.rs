@@ -258,6 +258,11 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
                 simd.scene.camera = camera;
                 simd.render_into(&ropts, &mut frame);
             }
+            Backend::Reference => {
+                let mut s = scene.clone();
+                s.camera = camera;
+                crate::render::render_into(&s, &ropts, &mut frame);
+            }
         }
         let ms = start.elapsed().as_secs_f64() * 1e3;
         frame.stats.ms = ms;
@@ -329,6 +334,7 @@ fn handle_keys(window: &mut Window, v: &mut Viewer, dt: f64, scene: &Scene, shot
             Key::Key1 => v.backend = Backend::Scalar,
             Key::Key2 => v.backend = Backend::Simd,
             Key::Key3 => v.notice = Some("this build has no GPU backend".into()),
+            Key::Key4 => v.backend = Backend::Reference,
             Key::V => v.view = (v.view + 1) % VIEWS.len(),
             Key::LeftBracket => v.scale = (v.scale / 1.25).max(0.1),
             Key::RightBracket => v.scale = (v.scale * 1.25).min(1.0),

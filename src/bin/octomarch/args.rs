@@ -54,7 +54,7 @@ pub struct RenderArgs {
     /// Output PNG.
     #[arg(short, long, default_value = "out.png")]
     pub output: String,
-    /// scalar or simd.
+    /// scalar, simd or reference (the f64 ground truth, slow).
     #[arg(long, default_value = "simd")]
     pub backend: String,
     /// Worker threads (0 = one per core).

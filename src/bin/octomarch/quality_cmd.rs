@@ -47,13 +47,15 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
             "hit_mismatch": e.hit_mismatch, "depth_rel_rmse": e.depth_rel_rmse, "psnr_db": db(e.psnr_db),
             "max_abs_err": e.max_abs_err, "ms": ms, "reference_ms": reference.stats.ms,
             "steps_per_ray": frame.stats.steps_per_ray(), "nan_pixels": frame.stats.nan_pixels,
+            "reference_exhausted": e.reference_exhausted, "hit_mismatch_resolved": e.hit_mismatch_resolved,
         });
         println!("{v}");
     }
     eprintln!(
-        "{} at t={t}: hit mismatch {:.4} %, depth rel. RMSE {:.2e}, PSNR {:.1} dB, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
+        "{} at t={t}: hit mismatch {:.4} % ({} pixels the reference left unresolved), depth rel. RMSE {:.2e}, PSNR {:.1} dB, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
         a.scene.scene,
         e.hit_mismatch * 100.0,
+        e.reference_exhausted,
         e.depth_rel_rmse,
         e.psnr_db,
         e.max_abs_err,

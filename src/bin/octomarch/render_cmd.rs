@@ -11,8 +11,9 @@ pub fn parse_backend(s: &str) -> Result<Backend, Failure> {
     match s {
         "scalar" => Ok(Backend::Scalar),
         "simd" => Ok(Backend::Simd),
-        "gpu" => Err(Failure::input("--backend gpu: this build has no GPU backend (use scalar or simd)")),
-        o => Err(Failure::input(format!("--backend: expected scalar or simd, got '{o}'"))),
+        "reference" => Ok(Backend::Reference),
+        "gpu" => Err(Failure::input("--backend gpu: this build has no GPU backend (use scalar, simd or reference)")),
+        o => Err(Failure::input(format!("--backend: expected scalar, simd or reference, got '{o}'"))),
     }
 }
 
