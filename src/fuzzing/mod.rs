@@ -4,6 +4,7 @@
 //! The generator reads an [`arbitrary::Unstructured`] byte stream, so the `fuzz/` targets and
 //! the proptest suite in `tests/` explore the same space of trees.
 
+pub mod differential;
 pub mod properties;
 
 use crate::sdf::{self, Material, Sdf};

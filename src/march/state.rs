@@ -10,7 +10,7 @@ use crate::lanes::{Real, V3};
 /// may lie and still count as a hit. A ray that grazes a surface for hundreds of steps ends within
 /// a few ε of it; one that merely crawled (warps, extreme scales) ends far from any surface, and
 /// must not become a hit.
-pub const CAP_HIT_FACTOR: f64 = 4.0;
+pub const CAP_HIT_FACTOR: f64 = 16.0;
 
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]

@@ -1,0 +1,26 @@
+//! Renders one scene of the random-scene differential suite and its error picture against the
+//! f64 reference, to look at a failure: `cargo run --release --example differential_scene --
+//! SEED [hard] [WxH]` writes `diff_SEED.png` (fast path) and `diff_SEED_error.png`.
+
+use octomarch::fuzzing::differential::{Mix, arbitrary_scene};
+use octomarch::quality::{compare, error_image, render_reference};
+use octomarch::{Outputs, RenderOptions, render};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let seed: u64 = args.first().ok_or("usage: differential_scene SEED [hard] [WxH]")?.parse()?;
+    let mix = if args.iter().any(|a| a == "hard") { Mix::Hard } else { Mix::Plain };
+    let size = args.iter().find(|a| a.contains('x')).map_or("320x180", String::as_str);
+    let (w, h) = size.split_once('x').ok_or("size is WxH")?;
+    let data = octomarch::fuzzing::differential::seed_bytes(seed);
+    let scene = arbitrary_scene(&mut arbitrary::Unstructured::new(&data), mix).map_err(|e| e.to_string())?;
+    let opts = RenderOptions::new(w.parse()?, h.parse()?).with_outputs(Outputs::ALL);
+    let (fast, reference) = (render(&scene, &opts), render_reference(&scene, &opts));
+    let e = compare(&fast, &reference);
+    println!("seed {seed} {mix:?}: {e:?}\ntree: {:?}\ncamera: {:?}", scene.sdf, scene.camera);
+    fast.save_png(std::path::Path::new(&format!("diff_{seed}.png")))?;
+    let mut err = fast.clone();
+    err.rgba = error_image(&fast, &reference);
+    err.save_png(std::path::Path::new(&format!("diff_{seed}_error.png")))?;
+    Ok(())
+}

@@ -1,0 +1,43 @@
+//! The random-scene differential suite, a fixed set of seeds: random trees of every node kind and
+//! random cameras, the fast path with default settings against the f64 reference at 96×54. Pixels
+//! where the reference itself ran out of steps are not counted (it reports them).
+
+use octomarch::fuzzing::differential::{Mix, arbitrary_scene, differential, seed_bytes};
+
+/// Mismatches of every seed that gives a scene, worst first.
+fn run(mix: Mix, seeds: std::ops::Range<u64>) -> Vec<(f64, u64, u64)> {
+    let mut out = Vec::new();
+    for seed in seeds {
+        let data = seed_bytes(seed);
+        let Ok(scene) = arbitrary_scene(&mut arbitrary::Unstructured::new(&data), mix) else { continue };
+        let e = differential(&scene);
+        out.push((e.hit_mismatch_resolved, e.reference_exhausted, seed));
+    }
+    out.sort_by(|a, b| b.0.total_cmp(&a.0));
+    out
+}
+
+#[test]
+fn random_scenes_match_the_reference() {
+    let r = run(Mix::Plain, 0..64);
+    let over = r.iter().filter(|x| x.0 > 0.001).count();
+    eprintln!("plain: {} scenes, {over} over 0.1 %, worst {:?}", r.len(), &r[..r.len().min(5)]);
+    assert!(r.len() >= 50, "only {} seeds gave scenes", r.len());
+    assert_eq!(over, 0, "scenes over 0.1 % hit mismatch (mismatch, unresolved, seed): {:?}", &r[..over]);
+}
+
+/// The harder mix (floors looked along, nested warps, thin shells, scales down to 0.01 on an
+/// axis). The goal is none over 1 % and at most 2 % of scenes over 0.1 %; not there yet (measured
+/// on these seeds: 2 over 1 %, 16 of 64 over 0.1 %, mostly warps of unbounded or strongly scaled
+/// children whose rays still crawl to the step cap), so this holds the line where it is.
+#[test]
+fn hard_random_scenes_stay_within_their_bounds() {
+    let r = run(Mix::Hard, 1000..1064);
+    let over_01 = r.iter().filter(|x| x.0 > 0.001).count();
+    let over_1 = r.iter().filter(|x| x.0 > 0.01).count();
+    eprintln!("hard: {} scenes, {over_01} over 0.1 %, {over_1} over 1 %, worst {:?}", r.len(), &r[..r.len().min(5)]);
+    assert!(r.len() >= 50, "only {} seeds gave scenes", r.len());
+    assert!(over_1 <= 2, "{over_1} hard scenes over 1 %: {:?}", &r[..over_1]);
+    assert!(over_01 <= 16, "{over_01} of {} hard scenes over 0.1 %", r.len());
+    assert!(r[0].0 <= 0.08, "worst hard scene {:?}", r[0]);
+}
