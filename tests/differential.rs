@@ -41,3 +41,13 @@ fn hard_random_scenes_stay_within_their_bounds() {
     assert!(over_01 <= 16, "{over_01} of {} hard scenes over 0.1 %", r.len());
     assert!(r[0].0 <= 0.08, "worst hard scene {:?}", r[0]);
 }
+
+/// The `differential` fuzz target's first finding (3 bytes, after 4 538 scenes): a 5 cm sphere
+/// two units out along every axis, bent and twisted, 0.19 % hit mismatch (its rays crawl through
+/// the warps' distortion to the step cap). Kept as a failing case until warps stop crawling:
+/// `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: rays crawl through nested warps of a small far shape"]
+fn fuzz_finding_small_shape_under_twist_and_bend() {
+    octomarch::fuzzing::differential::differential_property(&[0x28, 0x6b, 0x0a]);
+}
