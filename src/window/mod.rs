@@ -368,17 +368,27 @@ fn handle_keys(window: &mut Window, v: &mut Viewer, dt: f64, scene: &Scene, shot
 }
 
 /// Nearest-neighbour upscale of the rendered frame into the window buffer (0RGB).
+/// Copies the frame into the window's 0RGB buffer (nearest-neighbour when the render scale is
+/// below 1), rows spread over the cores: at 1920×1080 a one-thread loop with a division per pixel
+/// took about as long as presenting.
 fn upscale(frame: &Frame, buf: &mut [u32], ww: usize, wh: usize) {
+    use rayon::prelude::*;
     let (fw, fh) = (frame.width as usize, frame.height as usize);
-    for y in 0..wh {
+    let pixel = |c: &[u8]| (c[0] as u32) << 16 | (c[1] as u32) << 8 | c[2] as u32;
+    buf[..ww * wh].par_chunks_mut(ww).enumerate().for_each(|(y, row)| {
         let sy = (y * fh / wh).min(fh - 1);
-        for x in 0..ww {
-            let sx = (x * fw / ww).min(fw - 1);
-            let o = (sy * fw + sx) * 4;
-            let c = &frame.rgba[o..o + 3];
-            buf[y * ww + x] = (c[0] as u32) << 16 | (c[1] as u32) << 8 | c[2] as u32;
+        let src = &frame.rgba[sy * fw * 4..(sy + 1) * fw * 4];
+        if fw == ww {
+            for (d, c) in row.iter_mut().zip(src.chunks_exact(4)) {
+                *d = pixel(c);
+            }
+        } else {
+            for (x, d) in row.iter_mut().enumerate() {
+                let sx = (x * fw / ww).min(fw - 1);
+                *d = pixel(&src[sx * 4..sx * 4 + 4]);
+            }
         }
-    }
+    });
 }
 
 fn hud_text(name: &str, v: &Viewer, frame: &Frame, gap: Option<f64>) -> Vec<String> {
