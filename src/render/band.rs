@@ -208,28 +208,8 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     for tx in (0..out.width).step_by(TILE_W) {
         let mut tile = Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; CONES] };
         let blocks = tile.x1.div_ceil(CONE_TILE) - tx / CONE_TILE;
-        let (bx0, bx1) = (tx / CONE_TILE, tx / CONE_TILE + blocks);
-        let tree = match ctx.cull {
-            None => TileTree::Full,
-            Some((planes, variants)) => {
-                if variants.visible(&planes.frustum((bx0, bx1), (by, by + 1))) {
-                    tile.live = (0..blocks)
-                        .filter(|&k| variants.visible(&planes.frustum((bx0 + k, bx0 + k + 1), (by, by + 1))))
-                        .fold(0, |a, k| a | 1 << k);
-                }
-                if tile.live == 0 {
-                    TileTree::Empty
-                } else {
-                    variants.for_frustum(&planes.frustum((bx0, bx1), (by, by + 1)))
-                }
-            }
-        };
-        if ctx.cull.is_none() {
-            tile.live = (1 << blocks) - 1;
-        }
-        if matches!(tree, TileTree::Empty) {
-            tile.live = 0;
-        }
+        let (live, tree) = cull_tile(ctx.cull, (tx / CONE_TILE, blocks), by);
+        tile.live = live;
         // Dead blocks: the background, with no ray made.
         clock.lap(&mut stats, Phase::Setup);
         for k in (0..blocks).filter(|&k| tile.live >> k & 1 == 0) {
@@ -256,6 +236,29 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         march_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
     }
     stats
+}
+
+/// Which of the `blocks` blocks of a tile (block columns from `bx0`, block row `by`) can see the
+/// scene, as bits, and the tree to march there ([`TileTree::Empty`]: none can).
+fn cull_tile<T: Real>(
+    cull: Option<(&FramePlanes, &Variants<T>)>,
+    (bx0, blocks): (usize, usize),
+    by: usize,
+) -> (u32, TileTree<T>) {
+    let Some((planes, variants)) = cull else { return ((1 << blocks) - 1, TileTree::Full) };
+    let frustum = |b0: usize, b1: usize| planes.frustum((b0, b1), (by, by + 1));
+    let whole = frustum(bx0, bx0 + blocks);
+    if !variants.visible(&whole) {
+        return (0, TileTree::Empty);
+    }
+    let live = (0..blocks).filter(|&k| variants.visible(&frustum(bx0 + k, bx0 + k + 1))).fold(0, |a, k| a | 1 << k);
+    if live == 0 {
+        return (0, TileTree::Empty);
+    }
+    match variants.for_frustum(&whole) {
+        TileTree::Empty => (0, TileTree::Empty),
+        tree => (live, tree),
+    }
 }
 
 /// The tile's rays generated packet-wide into `b`, marched by the tile marcher (packets or one
