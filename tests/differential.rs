@@ -28,8 +28,8 @@ fn random_scenes_match_the_reference() {
 
 /// The harder mix (floors looked along, nested warps, thin shells, scales down to 0.01 on an
 /// axis). The goal is none over 1 % and at most 2 % of scenes over 0.1 %; not there yet (measured
-/// on these seeds: 2 over 1 %, 16 of 64 over 0.1 %, mostly warps of unbounded or strongly scaled
-/// children whose rays still crawl to the step cap), so this holds the line where it is.
+/// on these seeds: 2 over 1 %, 15 of 64 over 0.1 %, worst 2.4 %, mostly warps of unbounded or
+/// strongly scaled children whose rays still crawl to the step cap), so this holds the line.
 #[test]
 fn hard_random_scenes_stay_within_their_bounds() {
     let r = run(Mix::Hard, 1000..1064);
@@ -38,8 +38,8 @@ fn hard_random_scenes_stay_within_their_bounds() {
     eprintln!("hard: {} scenes, {over_01} over 0.1 %, {over_1} over 1 %, worst {:?}", r.len(), &r[..r.len().min(5)]);
     assert!(r.len() >= 50, "only {} seeds gave scenes", r.len());
     assert!(over_1 <= 2, "{over_1} hard scenes over 1 %: {:?}", &r[..over_1]);
-    assert!(over_01 <= 16, "{over_01} of {} hard scenes over 0.1 %", r.len());
-    assert!(r[0].0 <= 0.08, "worst hard scene {:?}", r[0]);
+    assert!(over_01 <= 15, "{over_01} of {} hard scenes over 0.1 %", r.len());
+    assert!(r[0].0 <= 0.03, "worst hard scene {:?}", r[0]);
 }
 
 /// The `differential` fuzz target's first finding (3 bytes, after 4 538 scenes): a 5 cm sphere

@@ -113,12 +113,20 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
 /// box the true distance is at least the distance to the box, so `max(warped, box)` is still a
 /// lower bound, 1-Lipschitz, with the same sign (inside the box the box term is negative and never
 /// above a valid bound of the interior), and far away it steps like the box does.
+///
+/// An axis the box does not bound (a warped repetition, a warped plane) is left out: the far field
+/// is then the distance to a slab or a column, which still stops rays crawling far from it.
 fn with_far_field<T: Real>(s: &Sdf, warped: impl Fn(&V3<T>) -> T + Send + Sync + 'static) -> Eval<T> {
     let b = s.bounds();
-    if !b.is_finite() || b.is_empty() {
+    let bounded = |a: usize| b.min[a].is_finite() && b.max[a].is_finite();
+    if b.is_empty() || !(0..3).any(bounded) {
         return Box::new(warped);
     }
-    let (c, h) = (V3::<T>::splat(b.center()), V3::<T>::splat(b.half_extents()));
+    // Unbounded axes get a half extent no point reaches (coordinates are clamped to 1e12).
+    let axis =
+        |a: usize| if bounded(a) { (0.5 * (b.min[a] + b.max[a]), 0.5 * (b.max[a] - b.min[a])) } else { (0.0, 1e30) };
+    let ((cx, hx), (cy, hy), (cz, hz)) = (axis(0), axis(1), axis(2));
+    let (c, h) = (V3::<T>::splat(DVec3::new(cx, cy, cz)), V3::<T>::splat(DVec3::new(hx, hy, hz)));
     Box::new(move |p| warped(p).max(box_distance(*p - c, h)))
 }
 
