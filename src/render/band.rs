@@ -129,11 +129,13 @@ struct Band<'a, T: Real> {
 }
 
 impl<T: Real> Band<'_, T> {
-    /// The trees the shadow rays of a tile whose hit points lie in `hits` march, light by light;
-    /// `None` where the scene has no shadows, nothing is culled or nothing was hit.
-    fn shadow_trees(&self, hits: &Aabb) -> Option<ShadowTrees<T>> {
+    /// The trees the shadow rays of the first `rays` rays of `b` march, light by light; `None`
+    /// where the scene has no shadows, nothing is culled or nothing was hit (the hit points are
+    /// only gathered when shadows will use them).
+    fn shadow_trees(&self, b: &RayBatch<T>, rays: usize) -> Option<ShadowTrees<T>> {
         let p = self.p;
         let cull = p.shadow_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)?;
+        let hits = b.hit_box(rays, self.origin);
         if hits.is_empty() {
             return None;
         }
@@ -292,7 +294,7 @@ fn march_tile<T: Real>(
     stats.lane_slots += cost.lane_slots;
     stats.node_evals += cost.lane_slots * tree.nodes;
     clock.lap(stats, Phase::March);
-    let shadows = band.shadow_trees(&b.hit_box(rays, band.origin));
+    let shadows = band.shadow_trees(b, rays);
     let ctx = band.packets.with_shadows(shadows.as_ref());
     clock.lap(stats, Phase::Shading);
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
