@@ -298,7 +298,7 @@ fn march_tile<T: Real>(
     let ctx = band.packets.with_shadows(shadows.as_ref());
     clock.lap(stats, Phase::Shading);
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
-        let m = Marched::new(b.packet(k * T::LANES), out.inside::<T>(corner));
+        let m = Marched { rays: b.packet(k * T::LANES), valid: out.inside::<T>(corner) };
         shade_packet(&ctx, tree.dist, m, corner, out, stats, clock);
     }
 }

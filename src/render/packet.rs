@@ -54,26 +54,10 @@ impl<'a, T: Real> PacketCtx<'a, T> {
 
 /// A marched packet: the rays' directions and outcomes.
 pub(crate) struct Marched<T: Real> {
-    /// Ray directions.
-    pub dir: V3<T>,
-    /// Where each ray stopped.
-    pub t: T,
-    /// Lanes that hit.
-    pub hit: T::Mask,
-    /// Steps per lane.
-    pub steps: T,
-    /// Lanes that ran out of steps.
-    pub exhausted: T::Mask,
+    /// The rays' directions and outcome, as the tile marcher left them.
+    pub rays: BatchPacket<T>,
     /// Lanes inside the image, as bits.
     pub valid: u32,
-}
-
-impl<T: Real> Marched<T> {
-    /// A packet read back from the tile's batch, its lanes in the image `valid`.
-    #[inline]
-    pub fn new(p: BatchPacket<T>, valid: u32) -> Self {
-        Marched { dir: p.dir, t: p.t, hit: p.hit, steps: p.steps, exhausted: p.exhausted, valid }
-    }
 }
 
 /// The packet `m` whose top-left pixel is `corner`, marched with `dist` (the tile's tree: hits
@@ -92,12 +76,13 @@ pub(crate) fn shade_packet<T: Real>(
     let (p, view) = (ctx.p, ctx.view);
     let march_s = &p.scene.march;
     let half = T::splat(0.5);
-    let (dir, t, hit, valid) = (m.dir, m.t, m.hit, m.valid);
+    let BatchPacket { dir, t, hit, steps: lane_steps, exhausted } = m.rays;
+    let valid = m.valid;
     let hits = T::bitmask(hit) & valid;
     stats.hits += hits.count_ones() as u64;
-    stats.exhausted += (T::bitmask(m.exhausted) & valid).count_ones() as u64;
+    stats.exhausted += (T::bitmask(exhausted) & valid).count_ones() as u64;
     // Rays that were not marched took no steps, so the packet's sum is the valid lanes' sum.
-    let steps = m.steps.to_f32_lanes();
+    let steps = lane_steps.to_f32_lanes();
     stats.steps += steps[..T::LANES].iter().sum::<f32>() as i32 as u64;
     let mut shown = ctx.background;
     if hits != 0 {
@@ -124,7 +109,7 @@ pub(crate) fn shade_packet<T: Real>(
         clock.lap(stats, Phase::Shading);
     }
     if view == View::Steps {
-        shown = heat(m.steps * T::splat(1.0 / march_s.max_steps as f64));
+        shown = heat(lane_steps * T::splat(1.0 / march_s.max_steps as f64));
     }
     // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
     let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
