@@ -6,8 +6,8 @@ use crate::lanes::{Real, V3};
 use crate::sdf::Aabb;
 use glam::DVec3;
 
-/// Most rays in one batch: a tile.
-pub const BATCH: usize = super::TILE_W * super::TILE_H;
+/// Most rays in one batch (the renderer's tile, 64×8 pixels, is one batch).
+pub const BATCH: usize = 512;
 
 /// Rays to march, structure of arrays: inputs filled by the caller, outcomes written back.
 #[derive(Clone, Debug)]

@@ -10,7 +10,7 @@ mod stream;
 mod tile;
 
 pub use batch::{BATCH, BatchPacket, RayBatch};
-pub use cone::{CONE_COLS, CONE_TILE, CONES, TILE_H, TILE_W, cone_index, cone_starts};
+pub use cone::{Cone, cone_starts};
 pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingsError, StepCap};
 pub use stream::{StreamStats, march_stream};
 pub use tile::{Strategy, TileCost, TileMarcher};

@@ -6,11 +6,12 @@
 
 use super::cull::FramePlanes;
 use super::packet::{Marched, PacketCtx, ShadowTrees, shade_packet};
+use super::tiling::{BLOCK, TILE_BLOCKS, TILE_W, block_cones, block_index};
 use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
-use crate::march::{CONE_TILE, CONES, MarchParams, RayBatch, Strategy, TILE_W, TileMarcher, cone_index, cone_starts};
+use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts};
 use crate::sdf::{Aabb, Frustum, RayClip};
 use glam::DVec3;
 use std::time::Instant;
@@ -155,7 +156,7 @@ impl<T: Real> Band<'_, T> {
     #[inline(always)]
     fn packet_rays(&self, tile: &Tile, (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
         let m = &self.p.scene.march;
-        let cone_start = T::splat(tile.cones[cone_index(px - tile.x0, py)]);
+        let cone_start = T::splat(tile.cones[block_index(px - tile.x0, py)]);
         let dir = self.dirs.dirs((px as f64, (y0 + py) as f64));
         let (b0, b1) = match &self.clip {
             Some(clip) => clip.interval(&dir),
@@ -171,7 +172,7 @@ struct Tile {
     x1: usize,
     /// Bit `k`: block `k` (8 pixels wide, from `x0`) can see the scene.
     live: u32,
-    cones: [f64; CONES],
+    cones: [f64; TILE_BLOCKS],
 }
 
 impl Tile {
@@ -180,7 +181,7 @@ impl Tile {
     fn packets<T: Real>(&self, rows: usize) -> impl Iterator<Item = (usize, usize)> + use<T> {
         let (x0, x1, live, (pw, ph)) = (self.x0, self.x1, self.live, packet_shape::<T>());
         (0..rows).step_by(ph).flat_map(move |py| {
-            (x0..x1).step_by(pw).filter(move |px| live >> ((px - x0) / CONE_TILE) & 1 == 1).map(move |px| (px, py))
+            (x0..x1).step_by(pw).filter(move |px| live >> ((px - x0) / BLOCK) & 1 == 1).map(move |px| (px, py))
         })
     }
 }
@@ -204,20 +205,21 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     };
     let background = band.packets.background_rgba;
     stats.rays += (out.width * out.rows) as u64;
-    let by = out.y0 / CONE_TILE;
+    let by = out.y0 / BLOCK;
     // The tile's rays and outcomes: made once per band, on the first tile that has rays.
     let mut batch: Option<RayBatch<T>> = None;
     for tx in (0..out.width).step_by(TILE_W) {
-        let mut tile = Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; CONES] };
-        let blocks = tile.x1.div_ceil(CONE_TILE) - tx / CONE_TILE;
-        let (live, tree) = cull_tile(ctx.cull, (tx / CONE_TILE, blocks), by);
+        let mut tile =
+            Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; TILE_BLOCKS] };
+        let blocks = tile.x1.div_ceil(BLOCK) - tx / BLOCK;
+        let (live, tree) = cull_tile(ctx.cull, (tx / BLOCK, blocks), by);
         tile.live = live;
         // Dead blocks: the background, with no ray made.
         clock.lap(&mut stats, Phase::Setup);
         for k in (0..blocks).filter(|&k| tile.live >> k & 1 == 0) {
-            let x0 = tx + k * CONE_TILE;
-            out.fill((x0, x0 + CONE_TILE), background);
-            stats.culled += ((x0 + CONE_TILE).min(out.width) - x0) as u64 * out.rows as u64;
+            let x0 = tx + k * BLOCK;
+            out.fill((x0, x0 + BLOCK), background);
+            stats.culled += ((x0 + BLOCK).min(out.width) - x0) as u64 * out.rows as u64;
         }
         clock.lap(&mut stats, Phase::Stores);
         if tile.live == 0 {
@@ -228,10 +230,10 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64 },
         };
         if march_s.cone {
-            let (starts, evals) =
-                cone_starts(tree.dist, rays, origin, (tx, out.y0), (march_s.min_dist, march_s.max_dist));
+            let cones = block_cones(rays, (tx, out.y0));
+            let range = (march_s.min_dist, march_s.max_dist);
+            let evals = cone_starts(tree.dist, origin, &cones[..blocks], range, &mut tile.cones);
             stats.sdf_evals += evals as u64 * T::LANES as u64;
-            tile.cones = starts;
         }
         clock.lap(&mut stats, Phase::Cone);
         let batch = batch.get_or_insert_with(RayBatch::default);

@@ -2,12 +2,12 @@
 //! made once per frame, so a tile or block asks cheaply whether it can see the scene at all and
 //! which parts of the tree it needs (see [`CullTree`](crate::sdf::CullTree)).
 
+use super::tiling::BLOCK;
 use crate::camera::RayGen;
-use crate::march::CONE_TILE;
 use crate::sdf::{Frustum, Plane};
 use glam::DVec3;
 
-/// Block boundaries every [`CONE_TILE`] pixels: the planes through the eye, each oriented
+/// Block boundaries every [`BLOCK`] pixels: the planes through the eye, each oriented
 /// towards larger x (columns) or larger y (rows), grown by the slack, and the far plane.
 #[derive(Debug, Default)]
 pub(crate) struct FramePlanes {
@@ -25,13 +25,13 @@ impl FramePlanes {
         let (cx, cy) = (w * 0.5, h * 0.5);
         self.slack = slack;
         self.cols.clear();
-        self.cols.extend((0..=width.div_ceil(CONE_TILE)).map(|i| {
-            let x = (i * CONE_TILE) as f64 - 0.5;
+        self.cols.extend((0..=width.div_ceil(BLOCK)).map(|i| {
+            let x = (i * BLOCK) as f64 - 0.5;
             Plane::through(eye, rays.dir(x, -0.5), rays.dir(x, h - 0.5), rays.dir(x + 1.0, cy))
         }));
         self.rows.clear();
-        self.rows.extend((0..=height.div_ceil(CONE_TILE)).map(|i| {
-            let y = (i * CONE_TILE) as f64 - 0.5;
+        self.rows.extend((0..=height.div_ceil(BLOCK)).map(|i| {
+            let y = (i * BLOCK) as f64 - 0.5;
             Plane::through(eye, rays.dir(-0.5, y), rays.dir(w - 0.5, y), rays.dir(cx, y + 1.0))
         }));
         let forward = rays.dir(cx - 0.5, cy - 0.5);

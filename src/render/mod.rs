@@ -7,6 +7,7 @@ mod cull;
 mod frame;
 mod packet;
 mod prepared;
+mod tiling;
 
 pub use frame::{Frame, Outputs, Phase, Stats, View};
 pub use prepared::Prepared;

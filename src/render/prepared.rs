@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 /// Rows per band, the unit of work rayon distributes: one row of tiles (a multiple of the
 /// packet height). Eight rows make 45 bands at 360 lines, enough for two threads to end
 /// within a small fraction of a band of each other.
-pub(crate) const BAND_ROWS: usize = crate::march::TILE_H;
+pub(crate) const BAND_ROWS: usize = super::tiling::TILE_H;
 
 /// A scene compiled for lane type `T` (`f32`: scalar, `f32x8`: SIMD, `f64`: reference).
 pub struct Prepared<T: Real> {
