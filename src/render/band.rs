@@ -5,7 +5,7 @@
 //! [`packet`](super::packet) for shading.
 
 use super::cull::FramePlanes;
-use super::packet::{Marched, PacketCtx, ShadowTrees, shade_packet};
+use super::packet::{EffectTrees, Marched, PacketCtx, shade_packet};
 use super::tiling::{BLOCK, TILE_BLOCKS, TILE_W, block_cones, block_index};
 use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
@@ -13,6 +13,7 @@ use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
 use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts};
 use crate::sdf::{Aabb, Frustum, RayClip};
+use crate::shade::AO_REACH;
 use glam::DVec3;
 use std::time::Instant;
 
@@ -130,22 +131,28 @@ struct Band<'a, T: Real> {
 }
 
 impl<T: Real> Band<'_, T> {
-    /// The trees the shadow rays of the first `rays` rays of `b` march, light by light; `None`
-    /// where the scene has no shadows, nothing is culled or nothing was hit (the hit points are
-    /// only gathered when shadows will use them).
-    fn shadow_trees(&self, b: &RayBatch<T>, rays: usize) -> Option<ShadowTrees<T>> {
+    /// The trees the shadow rays (light by light) and the occlusion samples of the first `rays`
+    /// rays of `b` use; `None` where the scene has neither, nothing is culled or nothing was hit
+    /// (the hit points are only gathered when the effects will use them).
+    fn effect_trees(&self, b: &RayBatch<T>, rays: usize) -> Option<EffectTrees<T>> {
         let p = self.p;
-        let cull = p.shadow_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)?;
+        let cull = p.effects_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)?;
         let hits = b.hit_box(rays, self.origin);
         if hits.is_empty() {
             return None;
         }
-        // Shadow rays start 2e-3 off the (refined) hit points and end at their light.
-        let starts = hits.expand(2e-3 + self.slack);
-        let mut trees = ShadowTrees::full();
-        for (tree, light) in trees.per_light.iter_mut().zip(&p.lighting.lights) {
-            let region = starts.union(&Aabb { min: light.pos, max: light.pos });
-            *tree = cull.variants.for_frustum(&Frustum::from_box(&region));
+        let mut trees = EffectTrees::full();
+        // Hit points lie within the frame's slack of a surface (see `EffectsCull`).
+        if p.lighting.ao.is_some() && AO_REACH + 2.0 * self.slack < cull.variants.slack() {
+            trees.occlusion = cull.variants.for_frustum(&Frustum::from_box(&hits.expand(AO_REACH + self.slack)));
+        }
+        if p.lighting.shadows.is_some() {
+            // Shadow rays start 2e-3 off the (refined) hit points and end at their light.
+            let starts = hits.expand(2e-3 + self.slack);
+            for (tree, light) in trees.per_light.iter_mut().zip(&p.lighting.lights) {
+                let region = starts.union(&Aabb { min: light.pos, max: light.pos });
+                *tree = cull.variants.for_frustum(&Frustum::from_box(&region));
+            }
         }
         Some(trees)
     }
@@ -296,8 +303,8 @@ fn march_tile<T: Real>(
     stats.lane_slots += cost.lane_slots;
     stats.node_evals += cost.lane_slots * tree.nodes;
     clock.lap(stats, Phase::March);
-    let shadows = band.shadow_trees(b, rays);
-    let ctx = band.packets.with_shadows(shadows.as_ref());
+    let effects = band.effect_trees(b, rays);
+    let ctx = band.packets.with_effects(effects.as_ref());
     clock.lap(stats, Phase::Shading);
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         let m = Marched { rays: b.packet(k * T::LANES), valid: out.inside::<T>(corner) };

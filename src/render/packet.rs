@@ -24,8 +24,8 @@ pub(crate) struct PacketCtx<'a, T: Real> {
     background: V3<T>,
     /// The background as an RGBA8 pixel (little-endian u32).
     pub background_rgba: u32,
-    /// The current tile's shadow trees (`None`: the full tree for every light).
-    pub shadows: Option<&'a ShadowTrees<T>>,
+    /// The current tile's shadow and occlusion trees (`None`: the full tree for each).
+    pub effects: Option<&'a EffectTrees<T>>,
 }
 
 impl<'a, T: Real> PacketCtx<'a, T> {
@@ -40,15 +40,15 @@ impl<'a, T: Real> PacketCtx<'a, T> {
             normals: (p.needs_normals && view == View::Color) || view == View::Normals,
             background: V3::splat(p.scene.background),
             background_rgba: u32::from_le_bytes([r, g, b, 255]),
-            shadows: None,
+            effects: None,
         }
     }
-    /// The same context shading with `shadows` (a tile's shadow trees).
-    pub fn with_shadows<'b>(&self, shadows: Option<&'b ShadowTrees<T>>) -> PacketCtx<'b, T>
+    /// The same context shading with `effects` (a tile's shadow and occlusion trees).
+    pub fn with_effects<'b>(&self, effects: Option<&'b EffectTrees<T>>) -> PacketCtx<'b, T>
     where
         'a: 'b,
     {
-        PacketCtx { shadows, ..*self }
+        PacketCtx { effects, ..*self }
     }
 }
 
@@ -61,8 +61,8 @@ pub(crate) struct Marched<T: Real> {
 }
 
 /// The packet `m` whose top-left pixel is `corner`, marched with `dist` (the tile's tree: hits
-/// are refined and normals taken with it; shadows and occlusion leave the tile and use the full
-/// tree).
+/// are refined and normals taken with it; shadows and occlusion leave the tile's frustum and use
+/// the trees of `ctx.effects`, pruned to the boxes they reach).
 #[inline]
 pub(crate) fn shade_packet<T: Real>(
     ctx: &PacketCtx<'_, T>,
@@ -155,16 +155,29 @@ fn store_rows<T: Real, E: Copy, const N: usize>(
 /// Most lights whose shadow rays get a tree pruned per tile; lights past it march the full tree.
 pub(crate) const MAX_SHADOW_LIGHTS: usize = 8;
 
-/// What a tile's shadow rays march towards each light: the tree pruned to the box between the
-/// tile's hit points and the light ([`TileTree::Empty`]: nothing there can shade them).
-pub(crate) struct ShadowTrees<T: Real> {
+/// What a tile's shadow rays march towards each light (the tree pruned to the box between the
+/// tile's hit points and the light) and what its occlusion samples evaluate (the tree pruned to
+/// the hit points' box grown by the samples' reach); [`TileTree::Empty`]: nothing there can
+/// darken them.
+pub(crate) struct EffectTrees<T: Real> {
     pub per_light: [TileTree<T>; MAX_SHADOW_LIGHTS],
+    pub occlusion: TileTree<T>,
 }
 
-impl<T: Real> ShadowTrees<T> {
-    /// Every light's shadow rays march the full tree.
+impl<T: Real> EffectTrees<T> {
+    /// Every shadow ray and occlusion sample uses the full tree.
     pub fn full() -> Self {
-        ShadowTrees { per_light: std::array::from_fn(|_| TileTree::Full) }
+        EffectTrees { per_light: std::array::from_fn(|_| TileTree::Full), occlusion: TileTree::Full }
+    }
+}
+
+/// The closure a tile tree stands for (`None`: empty), `full` for the whole tree.
+#[inline]
+fn tree_eval<'a, T: Real>(tree: &'a TileTree<T>, full: &'a Eval<T>) -> Option<&'a Eval<T>> {
+    match tree {
+        TileTree::Empty => None,
+        TileTree::Full => Some(full),
+        TileTree::Pruned(v) => Some(&v.dist),
     }
 }
 
@@ -178,13 +191,16 @@ fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, st
         stats.sdf_evals += lanes;
         m(&pos).1
     });
-    let occlusion = match lighting.ao {
-        Some(strength) => {
-            let (o, e) = ambient_occlusion(&p.dist, pos, n, strength);
+    let full = TileTree::Full;
+    let occlusion_tree = ctx.effects.map_or(&full, |e| &e.occlusion);
+    let occlusion = match (lighting.ao, tree_eval(occlusion_tree, &p.dist)) {
+        (Some(strength), Some(f)) => {
+            let (o, e) = ambient_occlusion(f, pos, n, strength);
             stats.sdf_evals += e as u64 * lanes;
             o
         }
-        None => T::one(),
+        // Nothing within the samples' reach (or no occlusion): fully open.
+        _ => T::one(),
     };
     // Visibility of each light, marched once per packet whatever the number of materials in it,
     // and only on the lanes the light reaches (L·N ≥ 0: the others get no light from it anyway).
@@ -194,17 +210,12 @@ fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, st
         if let Some(Some(v)) = seen.get(i) {
             return *v;
         }
-        let full = TileTree::Full;
-        let tree = ctx.shadows.and_then(|s| s.per_light.get(i)).unwrap_or(&full);
-        let f = match tree {
-            TileTree::Empty => return T::one(),
-            TileTree::Full => &p.dist,
-            TileTree::Pruned(v) => &v.dist,
-        };
+        let tree = ctx.effects.and_then(|s| s.per_light.get(i)).unwrap_or(&full);
+        let Some(f) = tree_eval(tree, &p.dist) else { return T::one() };
         let to_light = V3::<T>::splat(lighting.lights[i].pos) - pos;
         let start = pos + n * T::splat(2e-3);
         let mut reach = to_light.length();
-        if let Some(cull) = p.shadow_cull.as_ref().filter(|_| p.cull) {
+        if let Some(cull) = p.effects_cull.as_ref().filter(|_| p.cull) {
             // Past the box where the tree is below the shadow slack nothing darkens the ray.
             reach = reach.min(cull.reach.exit_lanes(&start, l));
         }

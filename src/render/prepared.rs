@@ -54,42 +54,61 @@ pub struct Prepared<T: Real> {
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
     culling: Mutex<(Option<Arc<Variants<T>>>, FramePlanes)>,
-    /// Pruning and clipping of shadow rays, when the scene has shadows and finite bounds.
-    pub shadow_cull: Option<ShadowCull<T>>,
+    /// Pruning and clipping of shadow and occlusion rays, when the scene has either and finite
+    /// bounds.
+    pub effects_cull: Option<EffectsCull<T>>,
 }
 
-/// What shadow rays may skip. Soft shadows take the smallest `k·d/t` along the ray, with steps
-/// clamped to 0.5: wherever the tree is at least `slack = max(0.5, (longest ray + 0.5)/k)`, a
-/// point neither lowers that minimum below 1 (the visibility is clamped to 1) nor changes a
-/// step. So a shadow ray may stop where it leaves the box holding every point below the slack,
-/// and may march a tree without the children that are above the slack in the box between the
-/// tile's hit points and the light.
-pub struct ShadowCull<T: Real> {
-    /// The tree pruned per tile and light, for `slack`.
+/// What shadow and occlusion rays may skip.
+///
+/// Soft shadows take the smallest `k·d/t` along the ray, with steps clamped to 0.5: wherever
+/// the tree is at least `slack = max(0.5, (longest ray + 0.5)/k)`, a point neither lowers that
+/// minimum below 1 (the visibility is clamped to 1) nor changes a step. So a shadow ray may stop
+/// where it leaves the box holding every point below the slack, and may march a tree without
+/// the children that are above the slack in the box between the tile's hit points and the light.
+///
+/// Occlusion samples lie within [`AO_REACH`](crate::shade::AO_REACH) of a hit point along its normal, where the tree is
+/// within `AO_REACH` plus the hit's own offset of zero (the tree is 1-Lipschitz): below a slack
+/// of [`AO_SLACK`] or more, where the pruned tree equals the full one. So they may use the tree
+/// pruned to the box of the tile's hit points grown by `AO_REACH`.
+pub struct EffectsCull<T: Real> {
+    /// The tree pruned per tile (and light), for `slack`.
     pub variants: Arc<Variants<T>>,
     /// The box outside which the tree is at least the slack.
     pub reach: Aabb,
 }
 
-impl<T: Real> ShadowCull<T> {
+/// The least slack for occlusion samples: above [`AO_REACH`](crate::shade::AO_REACH) by more than a hit's offset from
+/// the surface.
+pub(crate) const AO_SLACK: f64 = 0.25;
+
+impl<T: Real> EffectsCull<T> {
     /// For `tree` (camera-relative) lit by `lighting` (light positions camera-relative too);
-    /// `None` without shadows or without finite bounds.
-    fn new(tree: &Sdf, lighting: &Lighting, previous: Option<&ShadowCull<T>>) -> Option<Self> {
-        let k = lighting.shadows?;
+    /// `None` without shadows and occlusion, or without finite bounds.
+    fn new(tree: &Sdf, lighting: &Lighting, previous: Option<&EffectsCull<T>>) -> Option<Self> {
         let mut span = tree.bounds();
-        for l in &lighting.lights {
-            span = span.union(&Aabb { min: l.pos, max: l.pos });
-        }
-        if !span.is_finite() || k.is_nan() || k <= 0.0 {
+        let slack = match lighting.shadows {
+            Some(k) => {
+                for l in &lighting.lights {
+                    span = span.union(&Aabb { min: l.pos, max: l.pos });
+                }
+                if k.is_nan() || k <= 0.0 {
+                    return None;
+                }
+                let longest = (span.max - span.min).length() + 0.5;
+                // A power of two, so that moving lights rarely change it (and the compiled variants).
+                2f64.powi(((longest / k).max(0.5) * 1.001).log2().ceil() as i32)
+            }
+            None if lighting.ao.is_some() => AO_SLACK,
+            None => return None,
+        };
+        if !span.is_finite() {
             return None;
         }
-        let longest = (span.max - span.min).length() + 0.5;
-        // A power of two, so that moving lights rarely change it (and the compiled variants).
-        let slack = 2f64.powi(((longest / k).max(0.5) * 1.001).log2().ceil() as i32);
         if let Some(p) = previous.filter(|p| p.variants.slack() == slack) {
-            return Some(ShadowCull { variants: p.variants.clone(), reach: p.reach });
+            return Some(EffectsCull { variants: p.variants.clone(), reach: p.reach });
         }
-        Some(ShadowCull { variants: Arc::new(Variants::new(tree, slack)), reach: tree.bounds_at(slack) })
+        Some(EffectsCull { variants: Arc::new(Variants::new(tree, slack)), reach: tree.bounds_at(slack) })
     }
 }
 
@@ -113,7 +132,7 @@ impl<T: Real> Prepared<T> {
         // Hits are accepted up to ε(t) outside the surface: widen the box by the largest ε.
         let (abs, rel) = scene.march.epsilon_terms(std::f64::consts::PI);
         let slack = abs + rel * scene.march.max_dist + 1e-6;
-        let shadow_cull = ShadowCull::new(&tree, &lighting, None);
+        let effects_cull = EffectsCull::new(&tree, &lighting, None);
         Prepared {
             scene: scene.clone(),
             dist: compile::<T>(&tree),
@@ -128,7 +147,7 @@ impl<T: Real> Prepared<T> {
             stream: T::LANES > 1 && tree.node_count() >= STREAM_MIN_NODES,
             cull: true,
             nodes: tree.node_count(),
-            shadow_cull,
+            effects_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),
         }
@@ -164,7 +183,7 @@ impl<T: Real> Prepared<T> {
         for l in &mut lighting.lights {
             l.pos -= self.origin;
         }
-        self.shadow_cull = ShadowCull::new(&self.tree, &lighting, self.shadow_cull.as_ref());
+        self.effects_cull = EffectsCull::new(&self.tree, &lighting, self.effects_cull.as_ref());
         self.lighting = lighting;
         // Pruned variants stay valid: they depend on the tree, not on the camera.
         self.scene.camera = scene.camera;

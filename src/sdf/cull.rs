@@ -6,8 +6,8 @@
 //! ε ≤ slack) or a normal is taken (within the normal offset, also in the slack) the pruned value
 //! equals the full one. Steps stay safe: the pruned function is still 1-Lipschitz, its zero set
 //! agrees with the full one inside the frustum, and every step a tile's ray takes stays inside it.
-//! The renderer marches each tile with the tree pruned for it and shades with the full tree
-//! (shadow and occlusion rays leave the frustum).
+//! The renderer marches each tile with the tree pruned for it. Shadow rays and occlusion samples
+//! leave the frustum: they use the tree pruned, at a larger slack, to the box they can reach.
 
 use super::{Aabb, Frustum, Node, Sdf, bounds};
 use glam::{DMat3, DVec3};

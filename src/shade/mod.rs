@@ -5,6 +5,6 @@ mod effects;
 mod normals;
 mod phong;
 
-pub use effects::{ambient_occlusion, soft_shadow};
+pub use effects::{AO_REACH, ambient_occlusion, soft_shadow};
 pub use normals::normal;
 pub use phong::{Light, Lighting, shade_material};
