@@ -4,7 +4,8 @@
 
 use super::{Eval, compile};
 use crate::lanes::Real;
-use crate::sdf::{CullTree, Dropped, Frustum, Sdf};
+use crate::lanes::V3;
+use crate::sdf::{Ball, CullTree, Dropped, Frustum, Probe, Sdf};
 use std::collections::HashMap;
 use std::sync::{Arc, RwLock};
 
@@ -53,7 +54,12 @@ impl<T: Real> Variants<T> {
     /// Variants of `tree` (as compiled: simplified, camera-relative) whose dropped children are
     /// at least `slack` everywhere in the frustum they were dropped for.
     pub fn new(tree: &Sdf, slack: f64) -> Self {
-        Variants { tree: tree.clone(), cull: CullTree::new(tree, slack), cache: RwLock::new(HashMap::new()) }
+        let probe = |s: &Sdf| {
+            let f = compile::<f64>(s);
+            Probe(Arc::new(move |p| f(&V3::splat(p))))
+        };
+        let cull = CullTree::with_probes(tree, slack, Some(&probe));
+        Variants { tree: tree.clone(), cull, cache: RwLock::new(HashMap::new()) }
     }
     /// The slack these variants were built for.
     pub fn slack(&self) -> f64 {
@@ -64,9 +70,10 @@ impl<T: Real> Variants<T> {
     pub fn visible(&self, f: &Frustum) -> bool {
         self.cull.visible(f)
     }
-    /// The tree to march inside `f`, compiling it the first time it is needed.
-    pub fn for_frustum(&self, f: &Frustum) -> TileTree<T> {
-        let Some(dropped) = self.cull.dropped(f) else { return TileTree::Empty };
+    /// The tree to evaluate inside `f`, compiling it the first time it is needed; `ball`, where
+    /// given, holds every point it will be evaluated at (for interval pruning).
+    pub fn for_region(&self, f: &Frustum, ball: Option<Ball>) -> TileTree<T> {
+        let Some(dropped) = self.cull.dropped_in(f, ball) else { return TileTree::Empty };
         if dropped == 0 {
             return TileTree::Full;
         }

@@ -12,7 +12,7 @@ use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
 use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts};
-use crate::sdf::{Aabb, Frustum, RayClip};
+use crate::sdf::{Aabb, Ball, Frustum, RayClip};
 use crate::shade::AO_REACH;
 use glam::DVec3;
 use std::time::Instant;
@@ -144,14 +144,15 @@ impl<T: Real> Band<'_, T> {
         let mut trees = EffectTrees::full();
         // Hit points lie within the frame's slack of a surface (see `EffectsCull`).
         if p.lighting.ao.is_some() && AO_REACH + 2.0 * self.slack < cull.variants.slack() {
-            trees.occlusion = cull.variants.for_frustum(&Frustum::from_box(&hits.expand(AO_REACH + self.slack)));
+            let reach = hits.expand(AO_REACH + self.slack);
+            trees.occlusion = cull.variants.for_region(&Frustum::from_box(&reach), Ball::around(&reach));
         }
         if p.lighting.shadows.is_some() {
             // Shadow rays start 2e-3 off the (refined) hit points and end at their light.
             let starts = hits.expand(2e-3 + self.slack);
             for (tree, light) in trees.per_light.iter_mut().zip(&p.lighting.lights) {
                 let region = starts.union(&Aabb { min: light.pos, max: light.pos });
-                *tree = cull.variants.for_frustum(&Frustum::from_box(&region));
+                *tree = cull.variants.for_region(&Frustum::from_box(&region), Ball::around(&region));
             }
         }
         Some(trees)
@@ -213,13 +214,16 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     let background = band.packets.background_rgba;
     stats.rays += (out.width * out.rows) as u64;
     let by = out.y0 / BLOCK;
+    // Rays are clipped to the scene bounds: then a tile evaluates its tree only where its frustum
+    // crosses them.
+    let clip_box = march_s.bounds.then_some(&p.bounds);
     // The tile's rays and outcomes: made once per band, on the first tile that has rays.
     let mut batch: Option<RayBatch<T>> = None;
     for tx in (0..out.width).step_by(TILE_W) {
         let mut tile =
             Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; TILE_BLOCKS] };
         let blocks = tile.x1.div_ceil(BLOCK) - tx / BLOCK;
-        let (live, tree) = cull_tile(ctx.cull, (tx / BLOCK, blocks), by);
+        let (live, tree) = cull_tile(ctx.cull, clip_box, (tx / BLOCK, blocks), by);
         tile.live = live;
         // Dead blocks: the background, with no ray made.
         clock.lap(&mut stats, Phase::Setup);
@@ -250,9 +254,12 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
 }
 
 /// Which of the `blocks` blocks of a tile (block columns from `bx0`, block row `by`) can see the
-/// scene, as bits, and the tree to march there ([`TileTree::Empty`]: none can).
+/// scene, as bits, and the tree to march there ([`TileTree::Empty`]: none can). Where the rays
+/// are clipped to `clip`, the tree is also pruned by intervals over the ball holding the
+/// frustum's part of it (grown by the slack, for normals' offsets).
 fn cull_tile<T: Real>(
     cull: Option<(&FramePlanes, &Variants<T>)>,
+    clip: Option<&Aabb>,
     (bx0, blocks): (usize, usize),
     by: usize,
 ) -> (u32, TileTree<T>) {
@@ -266,7 +273,8 @@ fn cull_tile<T: Real>(
     if live == 0 {
         return (0, TileTree::Empty);
     }
-    match variants.for_frustum(&whole) {
+    let ball = clip.and_then(|b| Ball::around(&whole.clip(b))).map(|b| Ball { radius: b.radius + planes.slack(), ..b });
+    match variants.for_region(&whole, ball) {
         TileTree::Empty => (0, TileTree::Empty),
         tree => (live, tree),
     }

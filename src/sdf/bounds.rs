@@ -17,6 +17,8 @@ pub struct Aabb {
 impl Aabb {
     /// The whole space.
     pub const EVERYTHING: Aabb = Aabb { min: DVec3::NEG_INFINITY, max: DVec3::INFINITY };
+    /// No point at all.
+    pub const EMPTY: Aabb = Aabb { min: DVec3::INFINITY, max: DVec3::NEG_INFINITY };
 
     /// A box centred at the origin with half extents `h`.
     pub fn centered(h: DVec3) -> Aabb {

@@ -88,6 +88,32 @@ impl Frustum {
     pub fn excludes(&self, b: &Aabb) -> bool {
         self.planes.iter().any(|p| p.excludes(b))
     }
+    /// A box holding every point of `b` inside the frustum (conservative: each plane in turn
+    /// cuts the box to the slab it leaves, twice round); `b` itself where it is unbounded.
+    pub fn clip(&self, b: &Aabb) -> Aabb {
+        let mut b = *b;
+        if !b.is_finite() {
+            return b;
+        }
+        for _ in 0..2 {
+            for p in self.planes.iter().filter(|p| p.n != DVec3::ZERO) {
+                for a in 0..3 {
+                    // n·q + d ≥ 0 needs n_a·q_a ≥ −(d + the largest the other axes can add).
+                    let rest = p.d
+                        + (0..3).filter(|&o| o != a).map(|o| (p.n[o] * b.min[o]).max(p.n[o] * b.max[o])).sum::<f64>();
+                    let n = p.n[a];
+                    if n > 0.0 {
+                        b.min[a] = b.min[a].max(-rest / n);
+                    } else if n < 0.0 {
+                        b.max[a] = b.max[a].min(-rest / n);
+                    } else if rest < 0.0 {
+                        return Aabb::EMPTY;
+                    }
+                }
+            }
+        }
+        b
+    }
     /// In the coordinates of a child placed by `p = rot·q + offset`.
     #[inline]
     pub fn into_rigid(&self, rot: &DMat3, offset: DVec3) -> Frustum {
@@ -131,6 +157,42 @@ mod tests {
         assert!(!region.excludes(&at(1.8)), "overlaps the region's end");
         assert!(region.excludes(&at(2.1)), "lies past it");
         assert!(region.excludes(&at(-0.6)), "lies before it");
+    }
+
+    #[test]
+    fn clipping_a_box_keeps_every_point_inside_the_frustum() {
+        // A wedge from the origin looking down +z: |x| ≤ z/4 and |y| ≤ z/8, up to z = 10.
+        let side = |n: DVec3| Plane { n: n.normalize(), d: 0.0 };
+        let f = Frustum {
+            planes: [
+                side(DVec3::new(4.0, 0.0, 1.0)),
+                side(DVec3::new(-4.0, 0.0, 1.0)),
+                side(DVec3::new(0.0, 8.0, 1.0)),
+                side(DVec3::new(0.0, -8.0, 1.0)),
+                Plane { n: DVec3::NEG_Z, d: 10.0 },
+                Plane::EVERYWHERE,
+            ],
+        };
+        let b = Aabb::centered(DVec3::splat(3.0)).transformed(&DMat3::IDENTITY, DVec3::new(0.0, 0.0, 5.0));
+        let c = f.clip(&b);
+        // The wedge between z = 2 and 8 reaches |x| ≤ 2, |y| ≤ 1: the box shrinks to about that.
+        assert!(c.max.x <= 2.0 + 1e-9 && c.min.x >= -2.0 - 1e-9 && c.max.y <= 1.0 + 1e-9, "{c:?}");
+        assert!(c.min.z >= 2.0 - 1e-9 && c.max.z <= 8.0 + 1e-9, "{c:?}");
+        // Every grid point of the box inside the wedge is inside the clipped box.
+        let inside = |q: DVec3| f.planes.iter().all(|p| p.n.dot(q) + p.d >= 0.0);
+        for i in 0..=20 {
+            for j in 0..=20 {
+                for k in 0..=20 {
+                    let q = b.min + (b.max - b.min) * DVec3::new(i as f64, j as f64, k as f64) / 20.0;
+                    if inside(q) {
+                        assert!(q.cmpge(c.min - 1e-9).all() && q.cmple(c.max + 1e-9).all(), "{q} outside {c:?}");
+                    }
+                }
+            }
+        }
+        assert!(
+            f.clip(&Aabb::centered(DVec3::ONE).transformed(&DMat3::IDENTITY, DVec3::new(0.0, 0.0, -5.0))).is_empty()
+        );
     }
 
     #[test]
