@@ -38,7 +38,7 @@ pub mod shade;
 pub mod window;
 
 pub use camera::{Camera, LaneRays, RayGen, article_fov_y};
-pub use lanes::{MAX_LANES, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, simd_level};
+pub use lanes::{MAX_LANES, Pair, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, simd_level};
 pub use render::{Backend, Frame, Outputs, Phase, RenderOptions, Stats, View, render, render_into};
 pub use scene::{Scene, ScriptError, load_scene, run_script};
 pub use sdf::{

@@ -1,12 +1,13 @@
-//! One evaluator suite, instantiated for every lane type (scalar f32, SIMD f32x8 and f32x16), each checked
-//! against the f64 oracle on every node kind, at random points and at special values.
+//! One evaluator suite, instantiated for every lane type (scalar f32, SIMD f32x8, f32x16 and pairs
+//! of them), each checked against the f64 oracle on every node kind, at random points and at
+//! special values.
 
 mod common;
 
 use common::{Rng, catalogue};
 use octomarch::compile::{Eval, compile};
 use octomarch::sdf::simplify;
-use octomarch::{DVec3, Real, V3, f32x8, f32x16};
+use octomarch::{DVec3, Pair, Real, V3, f32x8, f32x16};
 
 const POINTS: usize = 10_000;
 
@@ -53,6 +54,12 @@ fn simd_matches_f64_oracle() {
 #[test]
 fn simd16_matches_f64_oracle() {
     suite::<f32x16>("simd16");
+}
+
+#[test]
+fn paired_packets_match_f64_oracle() {
+    suite::<Pair<f32x8>>("pair of f32x8");
+    suite::<Pair<f32x16>>("pair of f32x16");
 }
 
 const SPECIALS: [f64; 9] = [0.0, -0.0, 1e30, -1e30, 1e-40, -1e-40, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];

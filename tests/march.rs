@@ -1,7 +1,8 @@
 //! One march suite, run against every strategy and lane type: a tile's rays marched by the
-//! [`TileMarcher`] packet by packet and as a stream, in f32, f32x8 and f32x16, must give every ray
-//! the outcome the one-lane f32 marcher gives it (hit or miss, exhaustion, the hit point), keep the
-//! step cap, keep their masks consistent and never produce NaN. The scenes are every node kind of the catalogue, seen through a camera,
+//! [`TileMarcher`] packet by packet and as a stream, in f32, f32x8, f32x16 and `Pair<f32x16>`,
+//! must give every ray the outcome the one-lane f32 marcher gives it (hit or miss, exhaustion, the
+//! hit point), keep the step cap, keep their masks consistent and never produce NaN. The scenes
+//! are every node kind of the catalogue, seen through a camera,
 //! under the article's settings and under octomarch's defaults.
 
 mod common;
@@ -10,7 +11,7 @@ use common::catalogue;
 use octomarch::compile::compile;
 use octomarch::march::{BATCH, MarchParams, MarchSettings, RayBatch, StepCap, Strategy, TileMarcher};
 use octomarch::sdf::{Sdf, simplify};
-use octomarch::{Camera, DVec3, Real, V3, f32x8, f32x16};
+use octomarch::{Camera, DVec3, Pair, Real, V3, f32x8, f32x16};
 
 /// Outcome of one ray: hit, exhausted, steps, t.
 type Outcome = (bool, bool, u32, f64);
@@ -27,6 +28,7 @@ fn march_tile<T: Real>(tree: &Sdf, eye: DVec3, s: &MarchSettings, strategy: Stra
     let params = MarchParams::<T>::new(s, rays.pixel_angle);
     let mut b = RayBatch::<T>::default();
     let (pw, ph) = match T::LANES {
+        32 => (8, 4),
         16 => (4, 4),
         8 => (4, 2),
         _ => (1, 1),
@@ -97,6 +99,8 @@ fn every_strategy_and_lane_type_gives_each_ray_the_one_lane_outcome() {
                 ("f32x8 stream", march_tile::<f32x8>(&tree, eye, s, Strategy::Stream)),
                 ("f32x16 packets", march_tile::<f32x16>(&tree, eye, s, Strategy::Packets)),
                 ("f32x16 stream", march_tile::<f32x16>(&tree, eye, s, Strategy::Stream)),
+                ("Pair<f32x16> packets", march_tile::<Pair<f32x16>>(&tree, eye, s, Strategy::Packets)),
+                ("Pair<f32x16> stream", march_tile::<Pair<f32x16>>(&tree, eye, s, Strategy::Stream)),
             ];
             for (how, got) in &runs {
                 let how = format!("{settings_name} {how}");

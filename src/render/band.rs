@@ -17,11 +17,12 @@ use crate::shade::AO_REACH;
 use glam::DVec3;
 use std::time::Instant;
 
-/// Packet footprint in pixels for a lane type: 4×4 for sixteen lanes, 4×2 for eight, 1×1 for
-/// one (a packet always lies inside one 8×8 block).
+/// Packet footprint in pixels for a lane type: 8×4 for 32 lanes, 4×4 for sixteen, 4×2 for
+/// eight, 1×1 for one (a packet always lies inside one 8×8 block).
 #[inline]
 pub(crate) fn packet_shape<T: Real>() -> (usize, usize) {
     match T::LANES {
+        32 => (8, 4),
         16 => (4, 4),
         8 => (4, 2),
         n => (n, 1),

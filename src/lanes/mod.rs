@@ -1,5 +1,6 @@
-//! The lane types every formula is written over: `f32` (one ray), `f64` (the reference) and
-//! `wide::f32x8` (a packet of eight rays), plus the structure-of-arrays vector [`V3`].
+//! The lane types every formula is written over: `f32` (one ray), `f64` (the reference),
+//! `wide::f32x8` and `f32x16` (packets of eight and sixteen rays) and [`Pair`]s of them, plus the
+//! structure-of-arrays vector [`V3`].
 //!
 //! This is the only module that touches `wide`: everything else sees the [`Real`] trait, so the
 //! scalar oracle, the f64 reference and the SIMD path run the same source and cannot drift apart.
@@ -7,6 +8,9 @@
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
+mod pair;
+
+pub use pair::Pair;
 pub use wide::{f32x8, f32x16};
 
 /// The set bits of a lane mask's [`bitmask`](Real::bitmask), lowest first: visits only the lanes
@@ -22,17 +26,17 @@ pub fn set_lanes(mut bits: u32) -> impl Iterator<Item = usize> {
     })
 }
 
-/// Most lanes any lane type has: the size of per-lane scratch arrays.
-pub const MAX_LANES: usize = 16;
+/// Most lanes any lane type has: the size of per-lane scratch arrays (masks are `u32` bits).
+pub const MAX_LANES: usize = 32;
 
-/// The lane type of the SIMD backend, chosen here once: sixteen lanes where AVX-512 gives them
-/// one register, eight elsewhere (an `f32x16` without AVX-512 would run as two `f32x8` halves).
+/// The lane type of the SIMD backend, chosen here once: two registers' worth per call (see
+/// [`Pair`]), so 32 lanes where AVX-512 gives sixteen to a register.
 #[cfg(target_feature = "avx512f")]
-pub type SimdLanes = f32x16;
-/// The lane type of the SIMD backend, chosen here once: sixteen lanes where AVX-512 gives them
-/// one register, eight elsewhere (an `f32x16` without AVX-512 would run as two `f32x8` halves).
+pub type SimdLanes = Pair<f32x16>;
+/// The lane type of the SIMD backend, chosen here once: two registers' worth per call (see
+/// [`Pair`]), so 16 lanes where a register holds eight.
 #[cfg(not(target_feature = "avx512f"))]
-pub type SimdLanes = f32x8;
+pub type SimdLanes = Pair<f32x8>;
 
 /// A lane type: arithmetic, comparisons that produce a mask, and branch-free selection.
 ///
@@ -403,15 +407,15 @@ wide_real!(f32x16, 16);
 /// The SIMD instruction set `f32x8` was compiled for (what the CLI reports).
 pub fn simd_level() -> &'static str {
     if cfg!(target_feature = "avx512f") {
-        "avx512 (f32x16 packets)"
+        "avx512 (32-lane packets: two f32x16 a call)"
     } else if cfg!(target_feature = "avx2") && cfg!(target_feature = "fma") {
-        "avx2+fma (f32x8 packets)"
+        "avx2+fma (16-lane packets: two f32x8 a call)"
     } else if cfg!(target_feature = "avx") {
-        "avx (f32x8 packets)"
+        "avx (16-lane packets: two f32x8 a call)"
     } else if cfg!(target_arch = "x86_64") {
-        "sse2 (f32x8 as two halves: build with -C target-cpu=native)"
+        "sse2 (f32x8 as two halves, two a call: build with -C target-cpu=native)"
     } else if cfg!(target_arch = "aarch64") {
-        "neon (f32x8 as two halves)"
+        "neon (f32x8 as two halves, two a call)"
     } else {
         "scalar fallback"
     }
@@ -586,5 +590,7 @@ mod tests {
         check::<f64>();
         check::<f32x8>();
         check::<f32x16>();
+        check::<Pair<f32x8>>();
+        check::<Pair<f32x16>>();
     }
 }
