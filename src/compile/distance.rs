@@ -2,8 +2,8 @@
 
 use crate::lanes::{Real, V3};
 use crate::sdf::{
-    Blend, Node, Primitive, Sdf, bend_point, box_distance, eval_primitive, repeat_point, smooth_max, smooth_min,
-    twist_point, warp_correct,
+    Blend, Leaf, Node, Primitive, Sdf, bend_point, box_distance, repeat_point, smooth_max, smooth_min, twist_point,
+    warp_correct,
 };
 use glam::DVec3;
 
@@ -132,7 +132,7 @@ fn with_far_field<T: Real>(s: &Sdf, warped: impl Fn(&V3<T>) -> T + Send + Sync +
 
 fn primitive<T: Real>(p: &Primitive) -> Eval<T> {
     match *p {
-        // The hottest leaves get closures with their constants pre-rounded.
+        // The hottest leaves get closures of their own (no match on the kind per call).
         Primitive::Sphere { r } => {
             let r = T::splat(r);
             Box::new(move |p| p.length() - r)
@@ -142,8 +142,8 @@ fn primitive<T: Real>(p: &Primitive) -> Eval<T> {
             Box::new(move |p| box_distance(*p, h))
         }
         _ => {
-            let p = p.clone();
-            Box::new(move |q| eval_primitive(&p, *q))
+            let leaf = Leaf::<T>::new(p);
+            Box::new(move |q| leaf.eval(*q))
         }
     }
 }

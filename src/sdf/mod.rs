@@ -30,7 +30,7 @@ pub use simplify::simplify;
 
 pub(crate) use csg::{smooth_max, smooth_min};
 pub(crate) use domain::{bend_point, repeat_point, twist_point, warp_correct};
-pub(crate) use primitives::{box_distance, eval_primitive};
+pub(crate) use primitives::{Leaf, box_distance};
 
 use glam::{DMat3, DVec3};
 use std::sync::Arc;

@@ -102,48 +102,121 @@ fn len2<T: Real>(x: T, y: T) -> T {
     (x * x + y * y).sqrt()
 }
 
-/// Evaluates a primitive at `p` (all formulas in one place, generic over the lane type).
-#[inline]
-pub(crate) fn eval_primitive<T: Real>(prim: &Primitive, p: V3<T>) -> T {
-    let c = T::splat;
-    match *prim {
-        Primitive::Sphere { r } => p.length() - c(r),
-        Primitive::Box { half } => box_distance(p, V3::splat(half)),
-        Primitive::RoundBox { half, r } => box_distance(p, V3::splat(half - DVec3::splat(r))) - c(r),
-        Primitive::Cylinder { r, half_h } => {
-            let dx = len2(p.x, p.z) - c(r);
-            let dy = p.y.abs() - c(half_h);
-            dx.max(dy).min(T::zero()) + len2(dx.max(T::zero()), dy.max(T::zero()))
+/// A primitive with its per-evaluation constants computed once, in the lane type: what compiled
+/// closures evaluate. All distance formulas are here, generic over the lane type.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Leaf<T> {
+    Sphere {
+        r: T,
+    },
+    Box {
+        half: V3<T>,
+    },
+    /// `inner` = half extents less the rounding radius.
+    RoundBox {
+        inner: V3<T>,
+        r: T,
+    },
+    Cylinder {
+        r: T,
+        half_h: T,
+    },
+    /// `inv` = 1 / |b − a|² (0 for a point).
+    Capsule {
+        a: V3<T>,
+        ba: V3<T>,
+        inv: T,
+        r: T,
+    },
+    Torus {
+        major: T,
+        minor: T,
+    },
+    Plane {
+        normal: V3<T>,
+        offset: T,
+    },
+    Octahedron {
+        s: T,
+    },
+    /// `inv` = 1 / radii, `scale` = the smallest radius.
+    Ellipsoid {
+        inv: V3<T>,
+        scale: T,
+    },
+    /// The capped cone's corner `q = (h·tan θ, −h)`, with 1 / |q|² and 1 / q.x.
+    Cone {
+        height: T,
+        qx: T,
+        qy: T,
+        inv_qq: T,
+        inv_qx: T,
+    },
+}
+
+impl<T: Real> Leaf<T> {
+    /// The constants of `prim` in lane type `T`.
+    pub fn new(prim: &Primitive) -> Self {
+        let c = T::splat;
+        match *prim {
+            Primitive::Sphere { r } => Leaf::Sphere { r: c(r) },
+            Primitive::Box { half } => Leaf::Box { half: V3::splat(half) },
+            Primitive::RoundBox { half, r } => Leaf::RoundBox { inner: V3::splat(half - DVec3::splat(r)), r: c(r) },
+            Primitive::Cylinder { r, half_h } => Leaf::Cylinder { r: c(r), half_h: c(half_h) },
+            Primitive::Capsule { a, b, r } => {
+                let ba = b - a;
+                let inv = if ba.length_squared() > 0.0 { 1.0 / ba.length_squared() } else { 0.0 };
+                Leaf::Capsule { a: V3::splat(a), ba: V3::splat(ba), inv: c(inv), r: c(r) }
+            }
+            Primitive::Torus { major, minor } => Leaf::Torus { major: c(major), minor: c(minor) },
+            Primitive::Plane { normal, offset } => Leaf::Plane { normal: V3::splat(normal), offset: c(offset) },
+            Primitive::Octahedron { s } => Leaf::Octahedron { s: c(s) },
+            Primitive::Ellipsoid { radii } => {
+                Leaf::Ellipsoid { inv: V3::splat(DVec3::ONE / radii), scale: c(radii.min_element()) }
+            }
+            Primitive::Cone { angle, height } => {
+                let (qx, qy) = (height * angle.tan(), -height);
+                let inv_qq = 1.0 / (qx * qx + qy * qy);
+                Leaf::Cone { height: c(height), qx: c(qx), qy: c(qy), inv_qq: c(inv_qq), inv_qx: c(1.0 / qx) }
+            }
         }
-        Primitive::Capsule { a, b, r } => {
-            let ba = b - a;
-            let pa = p - V3::splat(a);
-            let inv = if ba.length_squared() > 0.0 { 1.0 / ba.length_squared() } else { 0.0 };
-            let h = (pa.dot(V3::splat(ba)) * c(inv)).clamp(T::zero(), T::one());
-            (pa - V3::splat(ba) * h).length() - c(r)
-        }
-        Primitive::Torus { major, minor } => len2(len2(p.x, p.z) - c(major), p.y) - c(minor),
-        Primitive::Plane { normal, offset } => p.dot(V3::splat(normal)) - c(offset),
-        Primitive::Octahedron { s } => octahedron_distance(p, c(s)),
-        Primitive::Ellipsoid { radii } => {
+    }
+
+    /// Distance at `p`.
+    #[inline(always)]
+    pub fn eval(&self, p: V3<T>) -> T {
+        match *self {
+            Leaf::Sphere { r } => p.length() - r,
+            Leaf::Box { half } => box_distance(p, half),
+            Leaf::RoundBox { inner, r } => box_distance(p, inner) - r,
+            Leaf::Cylinder { r, half_h } => {
+                let dx = len2(p.x, p.z) - r;
+                let dy = p.y.abs() - half_h;
+                dx.max(dy).min(T::zero()) + len2(dx.max(T::zero()), dy.max(T::zero()))
+            }
+            Leaf::Capsule { a, ba, inv, r } => {
+                let pa = p - a;
+                let h = (pa.dot(ba) * inv).clamp(T::zero(), T::one());
+                (pa - ba * h).length() - r
+            }
+            Leaf::Torus { major, minor } => len2(len2(p.x, p.z) - major, p.y) - minor,
+            Leaf::Plane { normal, offset } => p.dot(normal) - offset,
+            Leaf::Octahedron { s } => octahedron_distance(p, s),
             // |p / r| − 1 has Lipschitz constant 1 / min(r): scaling by min(r) makes it a safe bound.
-            let q = V3::new(p.x * c(1.0 / radii.x), p.y * c(1.0 / radii.y), p.z * c(1.0 / radii.z));
-            (q.length() - T::one()) * c(radii.min_element())
-        }
-        Primitive::Cone { angle, height } => {
-            // Inigo Quilez's exact capped cone, apex moved from the origin to (0, h, 0).
-            let (qx, qy) = (height * angle.tan(), -height);
-            let wx = len2(p.x, p.z);
-            let wy = p.y - c(height);
-            let qq = qx * qx + qy * qy;
-            let ta = ((wx * c(qx) + wy * c(qy)) * c(1.0 / qq)).clamp(T::zero(), T::one());
-            let (ax, ay) = (wx - c(qx) * ta, wy - c(qy) * ta);
-            let tb = (wx * c(1.0 / qx)).clamp(T::zero(), T::one());
-            let (bx, by) = (wx - c(qx) * tb, wy - c(qy));
-            let d = (ax * ax + ay * ay).min(bx * bx + by * by);
-            // k = sign(q.y) = −1.
-            let s = (-(wx * c(qy) - wy * c(qx))).max(-(wy - c(qy)));
-            d.sqrt() * s.sign_nonzero()
+            Leaf::Ellipsoid { inv, scale } => (p.mul_elem(inv).length() - T::one()) * scale,
+            Leaf::Cone { height, qx, qy, inv_qq, inv_qx } => {
+                // Inigo Quilez's exact capped cone, apex moved from the origin to (0, h, 0).
+                let wx = len2(p.x, p.z);
+                let wy = p.y - height;
+                let ta = ((wx * qx + wy * qy) * inv_qq).clamp(T::zero(), T::one());
+                let (ax, ay) = (wx - qx * ta, wy - qy * ta);
+                let tb = (wx * inv_qx).clamp(T::zero(), T::one());
+                let (bx, by) = (wx - qx * tb, wy - qy);
+                let d = (ax * ax + ay * ay).min(bx * bx + by * by);
+                // k = sign(q.y) = −1.
+                let s = (-(wx * qy - wy * qx)).max(-(wy - qy));
+                d.sqrt() * s.sign_nonzero()
+            }
         }
     }
 }
