@@ -61,11 +61,16 @@ impl BandOut<'_> {
     /// infinite depth and no steps.
     pub fn fill(&mut self, (x0, x1): (usize, usize), rgba: u32) {
         let x1 = x1.min(self.width);
+        if x0 >= x1 {
+            return;
+        }
+        // A tile's width of the colour, copied in whole pieces (a memcpy each), not pixel by pixel.
         let px = rgba.to_le_bytes();
+        let piece: [u8; 4 * TILE_W] = std::array::from_fn(|i| px[i % 4]);
         for row in 0..self.rows {
             let (a, b) = (row * self.width + x0, row * self.width + x1);
-            for dst in self.rgba[a * 4..b * 4].chunks_exact_mut(4) {
-                dst.copy_from_slice(&px);
+            for dst in self.rgba[a * 4..b * 4].chunks_mut(piece.len()) {
+                dst.copy_from_slice(&piece[..dst.len()]);
             }
             if let Some(depth) = self.depth.as_deref_mut() {
                 depth[a..b].fill(f32::INFINITY);
@@ -220,6 +225,8 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     let clip_box = march_s.bounds.then_some(&p.bounds);
     // The tile's rays and outcomes: made once per band, on the first tile that has rays.
     let mut batch: Option<RayBatch<T>> = None;
+    // Columns of dead blocks not yet filled: runs of them are filled at once.
+    let mut dead = (0, 0);
     for tx in (0..out.width).step_by(TILE_W) {
         let mut tile =
             Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; TILE_BLOCKS] };
@@ -228,10 +235,15 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         tile.live = live;
         // Dead blocks: the background, with no ray made.
         clock.lap(&mut stats, Phase::Setup);
-        for k in (0..blocks).filter(|&k| tile.live >> k & 1 == 0) {
-            let x0 = tx + k * BLOCK;
-            out.fill((x0, x0 + BLOCK), background);
-            stats.culled += ((x0 + BLOCK).min(out.width) - x0) as u64 * out.rows as u64;
+        for k in 0..blocks {
+            let (x0, x1) = (tx + k * BLOCK, (tx + (k + 1) * BLOCK).min(out.width));
+            if tile.live >> k & 1 == 1 {
+                out.fill(dead, background);
+                dead = (x1, x1);
+            } else {
+                stats.culled += (x1 - x0) as u64 * out.rows as u64;
+                dead.1 = x1;
+            }
         }
         clock.lap(&mut stats, Phase::Stores);
         if tile.live == 0 {
@@ -251,6 +263,8 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         let batch = batch.get_or_insert_with(RayBatch::default);
         march_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
     }
+    out.fill(dead, background);
+    clock.lap(&mut stats, Phase::Stores);
     stats
 }
 
@@ -270,7 +284,10 @@ fn cull_tile<T: Real>(
     if !variants.visible(&whole) {
         return (0, TileTree::Empty);
     }
-    let live = (0..blocks).filter(|&k| variants.visible(&frustum(bx0 + k, bx0 + k + 1))).fold(0, |a, k| a | 1 << k);
+    // A block's frustum is the tile's but for its two column planes, and planes are tested one
+    // at a time: the tile's others already passed.
+    let live =
+        (0..blocks).filter(|&k| variants.visible(&planes.columns(bx0 + k, bx0 + k + 1))).fold(0, |a, k| a | 1 << k);
     if live == 0 {
         return (0, TileTree::Empty);
     }

@@ -44,6 +44,17 @@ impl FramePlanes {
         self.slack
     }
 
+    /// The two planes bounding block columns `bx0..bx1` (grown by the slack), the rest of the
+    /// frustum left open.
+    #[inline]
+    pub fn columns(&self, bx0: usize, bx1: usize) -> Frustum {
+        let flip = |p: Plane| Plane { n: -p.n, d: -p.d };
+        let mut planes = [Plane::EVERYWHERE; 6];
+        planes[0] = self.cols[bx0].grown(self.slack);
+        planes[1] = flip(self.cols[bx1]).grown(self.slack);
+        Frustum { planes }
+    }
+
     /// The frustum of the pixels in block columns `bx0..bx1` and block rows `by0..by1`, grown by
     /// the slack.
     #[inline]

@@ -48,6 +48,9 @@ impl Plane {
         if b.is_empty() {
             return true;
         }
+        if self.n == DVec3::ZERO {
+            return self.d < 0.0;
+        }
         // The corner farthest along n: on an unbounded axis with n ≠ 0 it is at +∞.
         let mut far = self.d;
         for a in 0..3 {
@@ -89,26 +92,26 @@ impl Frustum {
         self.planes.iter().any(|p| p.excludes(b))
     }
     /// A box holding every point of `b` inside the frustum (conservative: each plane in turn
-    /// cuts the box to the slab it leaves, twice round); `b` itself where it is unbounded.
+    /// cuts the box to the slab it leaves); `b` itself where it is unbounded.
     pub fn clip(&self, b: &Aabb) -> Aabb {
         let mut b = *b;
         if !b.is_finite() {
             return b;
         }
-        for _ in 0..2 {
-            for p in self.planes.iter().filter(|p| p.n != DVec3::ZERO) {
-                for a in 0..3 {
-                    // n·q + d ≥ 0 needs n_a·q_a ≥ −(d + the largest the other axes can add).
-                    let rest = p.d
-                        + (0..3).filter(|&o| o != a).map(|o| (p.n[o] * b.min[o]).max(p.n[o] * b.max[o])).sum::<f64>();
-                    let n = p.n[a];
-                    if n > 0.0 {
-                        b.min[a] = b.min[a].max(-rest / n);
-                    } else if n < 0.0 {
-                        b.max[a] = b.max[a].min(-rest / n);
-                    } else if rest < 0.0 {
-                        return Aabb::EMPTY;
-                    }
+        for p in self.planes.iter().filter(|p| p.n != DVec3::ZERO) {
+            // The most each axis can add to n·q over the box.
+            let most = (p.n * b.min).max(p.n * b.max);
+            let all = p.d + most.x + most.y + most.z;
+            for a in 0..3 {
+                // n·q + d ≥ 0 needs n_a·q_a ≥ −(d + the most the other axes can add).
+                let rest = all - most[a];
+                let n = p.n[a];
+                if n > 0.0 {
+                    b.min[a] = b.min[a].max(-rest / n);
+                } else if n < 0.0 {
+                    b.max[a] = b.max[a].min(-rest / n);
+                } else if rest < 0.0 {
+                    return Aabb::EMPTY;
                 }
             }
         }
