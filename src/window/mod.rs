@@ -166,6 +166,8 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
     let (mut dirty, mut last, mut last_present) = (true, Instant::now(), None::<Instant>);
     let mut mouse: Option<(f32, f32)> = None;
     let mut shots = 0;
+    // Whether `buffer` holds a frame not yet presented.
+    let mut pending = false;
     eprintln!("octomarch window: {} ({}), H for keys", cfg.scene, if animated { "animated" } else { "static" });
     while window.is_open() && !window.is_key_down(Key::Escape) {
         let now = Instant::now();
@@ -236,11 +238,18 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
         if (nw, nh) != (ww, wh) && nw > 0 && nh > 0 {
             (ww, wh) = (nw, nh);
             buffer.resize(ww * wh, 0);
+            // The frame waiting to be shown was laid out for the old size.
+            pending = false;
             dirty = true;
         }
         if !(dirty || cfg.frames.is_some()) {
-            // Nothing changed: keep the window responsive and the CPU idle.
-            window.update();
+            // Nothing changed: show the last frame, keep the window responsive and the CPU idle.
+            if pending {
+                present(&mut window, &buffer, (ww, wh))?;
+                pending = false;
+            } else {
+                window.update();
+            }
             std::thread::sleep(Duration::from_millis(15));
             continue;
         }
@@ -248,23 +257,22 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
         let ropts = RenderOptions::new(rw, rh).with_backend(v.backend).with_view(VIEWS[v.view]);
         let camera = v.orbit.camera(&scene.camera);
         let start = Instant::now();
-        match v.backend {
-            Backend::Scalar => {
-                let p = scalar.get_or_insert_with(|| Prepared::new(&scene));
-                p.scene.camera = camera;
-                p.render_into(&ropts, &mut frame);
+        // While this frame renders, the last one is presented: the window system's copy overlaps
+        // the rendering instead of following it (what is shown is one frame behind the input).
+        let backend = v.backend;
+        let (ms, presented) = std::thread::scope(|sc| {
+            let (simd, scalar, scene, ropts, frame) = (&mut simd, &mut scalar, &scene, &ropts, &mut frame);
+            let job = sc.spawn(move || render_frame(backend, (simd, scalar), scene, camera, ropts, frame));
+            let presented = pending.then(|| present(&mut window, &buffer, (ww, wh)));
+            (job.join().unwrap_or_else(|e| std::panic::resume_unwind(e)), presented)
+        });
+        if let Some(done) = presented {
+            done?;
+            if let Some(p) = last_present {
+                frame_gaps.push(p.elapsed().as_secs_f64());
             }
-            Backend::Simd => {
-                simd.scene.camera = camera;
-                simd.render_into(&ropts, &mut frame);
-            }
-            Backend::Reference => {
-                let mut s = scene.clone();
-                s.camera = camera;
-                crate::render::render_into(&s, &ropts, &mut frame);
-            }
+            last_present = Some(Instant::now());
         }
-        let ms = start.elapsed().as_secs_f64() * 1e3;
         frame.stats.ms = ms;
         render_ms.push(ms);
         upscale(&frame, &mut buffer, ww, wh);
@@ -273,13 +281,7 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
             draw_overlay(&mut buffer, ww, wh, &hud, &v);
         }
         window.set_title(&hud.join(" | "));
-        window
-            .update_with_buffer(&buffer, ww, wh)
-            .map_err(|e| WindowError::Io(format!("window update failed: {e}")))?;
-        if let Some(p) = last_present {
-            frame_gaps.push(p.elapsed().as_secs_f64());
-        }
-        last_present = Some(Instant::now());
+        pending = true;
         report.frames += 1;
         dirty = false;
         if let Some(target) = cfg.target_fps {
@@ -299,6 +301,9 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
             }
         }
     }
+    if pending && window.is_open() {
+        present(&mut window, &buffer, (ww, wh))?;
+    }
     report.ms_median = median(&mut render_ms);
     let gap = median(&mut frame_gaps);
     report.fps_median = if gap > 0.0 {
@@ -313,6 +318,40 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
         report.screenshot = Some(path.display().to_string());
     }
     Ok(report)
+}
+
+/// Renders `scene` seen by `camera` with `backend` into `frame`; returns the milliseconds taken.
+fn render_frame(
+    backend: Backend,
+    (simd, scalar): (&mut Prepared<SimdLanes>, &mut Option<Prepared<f32>>),
+    scene: &Scene,
+    camera: crate::camera::Camera,
+    opts: &RenderOptions,
+    frame: &mut Frame,
+) -> f64 {
+    let start = Instant::now();
+    match backend {
+        Backend::Scalar => {
+            let p = scalar.get_or_insert_with(|| Prepared::new(scene));
+            p.scene.camera = camera;
+            p.render_into(opts, frame);
+        }
+        Backend::Simd => {
+            simd.scene.camera = camera;
+            simd.render_into(opts, frame);
+        }
+        Backend::Reference => {
+            let mut s = scene.clone();
+            s.camera = camera;
+            crate::render::render_into(&s, opts, frame);
+        }
+    }
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+/// Shows `buffer` (0RGB, `size` pixels) in the window.
+fn present(window: &mut Window, buffer: &[u32], (ww, wh): (usize, usize)) -> Result<(), WindowError> {
+    window.update_with_buffer(buffer, ww, wh).map_err(|e| WindowError::Io(format!("window update failed: {e}")))
 }
 
 fn median(v: &mut [f64]) -> f64 {
