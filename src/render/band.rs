@@ -6,7 +6,7 @@
 
 use super::cull::FramePlanes;
 use super::packet::{EffectTrees, Marched, PacketCtx, shade_packet};
-use super::tiling::{BLOCK, TILE_BLOCKS, TILE_W, block_cones, block_index};
+use super::tiling::{BLOCK, MAX_CONES, TILE_W, cone_cell, cone_index, tile_cones};
 use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
@@ -170,7 +170,7 @@ impl<T: Real> Band<'_, T> {
     #[inline(always)]
     fn packet_rays(&self, tile: &Tile, (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
         let m = &self.p.scene.march;
-        let cone_start = T::splat(tile.cones[block_index(px - tile.x0, py)]);
+        let cone_start = T::splat(tile.cones[cone_index(cone_cell::<T>(), px - tile.x0, py)]);
         let dir = self.dirs.dirs((px as f64, (y0 + py) as f64));
         let (b0, b1) = match &self.clip {
             Some(clip) => clip.interval(&dir),
@@ -186,7 +186,7 @@ struct Tile {
     x1: usize,
     /// Bit `k`: block `k` (8 pixels wide, from `x0`) can see the scene.
     live: u32,
-    cones: [f64; TILE_BLOCKS],
+    cones: [f64; MAX_CONES],
 }
 
 impl Tile {
@@ -229,7 +229,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     let mut dead = (0, 0);
     for tx in (0..out.width).step_by(TILE_W) {
         let mut tile =
-            Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; TILE_BLOCKS] };
+            Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; MAX_CONES] };
         let blocks = tile.x1.div_ceil(BLOCK) - tx / BLOCK;
         let (live, tree) = cull_tile(ctx.cull, clip_box, (tx / BLOCK, blocks), by);
         tile.live = live;
@@ -254,9 +254,9 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64 },
         };
         if march_s.cone {
-            let cones = block_cones(rays, (tx, out.y0));
+            let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
             let range = (march_s.min_dist, march_s.max_dist);
-            let evals = cone_starts(tree.dist, origin, &cones[..blocks], range, &mut tile.cones);
+            let evals = cone_starts(tree.dist, origin, &cones[..n], range, &mut tile.cones);
             stats.sdf_evals += evals as u64 * T::LANES as u64;
         }
         clock.lap(&mut stats, Phase::Cone);

@@ -17,25 +17,43 @@ pub(crate) const TILE_H: usize = BLOCK;
 // A tile's rays are one batch.
 const _: () = assert!(TILE_W * TILE_H <= BATCH);
 
-/// Index of the block holding pixel `(dx, dy)` of a tile (offsets from its top-left pixel).
+/// Most cones a tile marches: two rows of eight.
+pub(crate) const MAX_CONES: usize = 2 * TILE_BLOCKS;
+
+/// The pixels one cone covers for lane type `T`: an 8×4 cell where a packet has 32 lanes (a tile's
+/// sixteen cones then fill half a packet evaluation instead of a quarter, and each is narrower, so
+/// it gets closer to the surfaces), a whole 8×8 block otherwise. Either way a packet lies inside
+/// one cell.
 #[inline]
-pub(crate) fn block_index(dx: usize, dy: usize) -> usize {
-    (dy / BLOCK) * TILE_BLOCKS + dx / BLOCK
+pub(crate) fn cone_cell<T: crate::lanes::Real>() -> (usize, usize) {
+    if T::LANES >= 32 { (BLOCK, BLOCK / 2) } else { (BLOCK, BLOCK) }
 }
 
-/// The cones of the blocks of the tile whose top-left pixel is (`x0`, `y0`), in the order of
-/// [`block_index`]: each block's centre ray, and how far its corner rays stray from it.
-pub(crate) fn block_cones(rays: &RayGen, (x0, y0): (usize, usize)) -> [Cone; TILE_BLOCKS] {
-    let last = (BLOCK - 1) as f64;
-    std::array::from_fn(|k| {
-        let (sx, sy) = ((x0 + k * BLOCK) as f64, y0 as f64);
-        let axis = rays.dir(sx + last * 0.5, sy + last * 0.5);
+/// Index of the cone cell (`cell` pixels) holding pixel `(dx, dy)` of a tile (offsets from its
+/// top-left pixel), row by row.
+#[inline]
+pub(crate) fn cone_index((cw, ch): (usize, usize), dx: usize, dy: usize) -> usize {
+    (dy / ch) * (TILE_W / cw) + dx / cw
+}
+
+/// The cones of the tile whose top-left pixel is (`x0`, `y0`), one per `cell`, in the order of
+/// [`cone_index`] (cells past the image's edge included: their rays are just never used): each
+/// cell's centre ray, and how far its corner rays stray from it. Returns them and their number.
+pub(crate) fn tile_cones(rays: &RayGen, (x0, y0): (usize, usize), (cw, ch): (usize, usize)) -> ([Cone; MAX_CONES], usize) {
+    let per_row = TILE_W / cw;
+    let n = per_row * (TILE_H / ch);
+    let (lx, ly) = ((cw - 1) as f64, (ch - 1) as f64);
+    let mut cones = [Cone { axis: glam::DVec3::Z, spread: 0.0 }; MAX_CONES];
+    for (k, cone) in cones[..n].iter_mut().enumerate() {
+        let (sx, sy) = ((x0 + (k % per_row) * cw) as f64, (y0 + (k / per_row) * ch) as f64);
+        let axis = rays.dir(sx + lx * 0.5, sy + ly * 0.5);
         // 2·sin(θ/2) = |u − a| for the corner rays u (the farthest from the axis).
-        let spread = [(0.0, 0.0), (last, 0.0), (0.0, last), (last, last)]
+        let spread = [(0.0, 0.0), (lx, 0.0), (0.0, ly), (lx, ly)]
             .iter()
             .map(|&(dx, dy)| (rays.dir(sx + dx, sy + dy) - axis).length())
             .fold(0.0, f64::max)
             * 1.001;
-        Cone { axis, spread }
-    })
+        *cone = Cone { axis, spread };
+    }
+    (cones, n)
 }
