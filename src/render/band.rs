@@ -228,8 +228,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     // Columns of dead blocks not yet filled: runs of them are filled at once.
     let mut dead = (0, 0);
     for tx in (0..out.width).step_by(TILE_W) {
-        let mut tile =
-            Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; MAX_CONES] };
+        let mut tile = Tile { x0: tx, x1: (tx + TILE_W).min(out.width), live: 0, cones: [march_s.min_dist; MAX_CONES] };
         let blocks = tile.x1.div_ceil(BLOCK) - tx / BLOCK;
         let (live, tree) = cull_tile(ctx.cull, clip_box, (tx / BLOCK, blocks), by);
         tile.live = live;

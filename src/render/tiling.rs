@@ -39,7 +39,11 @@ pub(crate) fn cone_index((cw, ch): (usize, usize), dx: usize, dy: usize) -> usiz
 /// The cones of the tile whose top-left pixel is (`x0`, `y0`), one per `cell`, in the order of
 /// [`cone_index`] (cells past the image's edge included: their rays are just never used): each
 /// cell's centre ray, and how far its corner rays stray from it. Returns them and their number.
-pub(crate) fn tile_cones(rays: &RayGen, (x0, y0): (usize, usize), (cw, ch): (usize, usize)) -> ([Cone; MAX_CONES], usize) {
+pub(crate) fn tile_cones(
+    rays: &RayGen,
+    (x0, y0): (usize, usize),
+    (cw, ch): (usize, usize),
+) -> ([Cone; MAX_CONES], usize) {
     let per_row = TILE_W / cw;
     let n = per_row * (TILE_H / ch);
     let (lx, ly) = ((cw - 1) as f64, (ch - 1) as f64);

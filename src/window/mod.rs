@@ -139,7 +139,74 @@ struct Viewer {
 }
 
 /// Opens the window and runs until Esc, the window closing, or `frames` frames.
+///
+/// Frames render on a second thread, started once, while the main thread presents the previous
+/// one: the window system's copy overlaps the rendering instead of following it (what is shown
+/// is one frame behind the input). The compiled scene and the frame travel between the threads
+/// by value through two one-slot channels, so a frame allocates nothing.
 pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
+    std::thread::scope(|sc| {
+        let (jobs, to_render) = std::sync::mpsc::sync_channel::<(RenderState, Job)>(1);
+        let (to_main, done) = std::sync::mpsc::sync_channel::<(RenderState, f64)>(1);
+        sc.spawn(move || {
+            for (mut state, job) in to_render {
+                let ms = state.render(&job);
+                if to_main.send((state, ms)).is_err() {
+                    break;
+                }
+            }
+        });
+        run_loop(cfg, &jobs, &done)
+    })
+}
+
+/// What the render thread needs, handed to it for each frame and back.
+struct RenderState {
+    simd: Prepared<SimdLanes>,
+    scalar: Option<Prepared<f32>>,
+    scene: Scene,
+    frame: Frame,
+}
+
+/// One frame to render.
+struct Job {
+    backend: Backend,
+    camera: crate::camera::Camera,
+    opts: RenderOptions,
+}
+
+impl RenderState {
+    /// Renders the job into the frame; returns the milliseconds taken.
+    fn render(&mut self, job: &Job) -> f64 {
+        let start = Instant::now();
+        match job.backend {
+            Backend::Scalar => {
+                let p = self.scalar.get_or_insert_with(|| Prepared::new(&self.scene));
+                p.scene.camera = job.camera;
+                p.render_into(&job.opts, &mut self.frame);
+            }
+            Backend::Simd => {
+                self.simd.scene.camera = job.camera;
+                self.simd.render_into(&job.opts, &mut self.frame);
+            }
+            Backend::Reference => {
+                let mut s = self.scene.clone();
+                s.camera = job.camera;
+                crate::render::render_into(&s, &job.opts, &mut self.frame);
+            }
+        }
+        start.elapsed().as_secs_f64() * 1e3
+    }
+}
+
+/// The window's loop (see [`run`]): `jobs` hands frames to the render thread, `done` brings them
+/// back.
+fn run_loop(
+    cfg: &WindowConfig,
+    jobs: &std::sync::mpsc::SyncSender<(RenderState, Job)>,
+    done: &std::sync::mpsc::Receiver<(RenderState, f64)>,
+) -> Result<WindowReport, WindowError> {
+    let gone = || WindowError::Io("the render thread stopped".to_string());
     let mut source = Source::open(&cfg.scene)?;
     let mut scene = source.script.eval(cfg.time)?;
     let mut animated = source.script.is_animated(cfg.time);
@@ -257,17 +324,14 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
         let ropts = RenderOptions::new(rw, rh).with_backend(v.backend).with_view(VIEWS[v.view]);
         let camera = v.orbit.camera(&scene.camera);
         let start = Instant::now();
-        // While this frame renders, the last one is presented: the window system's copy overlaps
-        // the rendering instead of following it (what is shown is one frame behind the input).
-        let backend = v.backend;
-        let (ms, presented) = std::thread::scope(|sc| {
-            let (simd, scalar, scene, ropts, frame) = (&mut simd, &mut scalar, &scene, &ropts, &mut frame);
-            let job = sc.spawn(move || render_frame(backend, (simd, scalar), scene, camera, ropts, frame));
-            let presented = pending.then(|| present(&mut window, &buffer, (ww, wh)));
-            (job.join().unwrap_or_else(|e| std::panic::resume_unwind(e)), presented)
-        });
-        if let Some(done) = presented {
-            done?;
+        // This frame renders on the render thread while the last one is presented.
+        let job = Job { backend: v.backend, camera, opts: ropts };
+        jobs.send((RenderState { simd, scalar, scene, frame }, job)).map_err(|_| gone())?;
+        let presented = pending.then(|| present(&mut window, &buffer, (ww, wh)));
+        let (state, ms) = done.recv().map_err(|_| gone())?;
+        RenderState { simd, scalar, scene, frame } = state;
+        if let Some(shown) = presented {
+            shown?;
             if let Some(p) = last_present {
                 frame_gaps.push(p.elapsed().as_secs_f64());
             }
@@ -318,35 +382,6 @@ pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
         report.screenshot = Some(path.display().to_string());
     }
     Ok(report)
-}
-
-/// Renders `scene` seen by `camera` with `backend` into `frame`; returns the milliseconds taken.
-fn render_frame(
-    backend: Backend,
-    (simd, scalar): (&mut Prepared<SimdLanes>, &mut Option<Prepared<f32>>),
-    scene: &Scene,
-    camera: crate::camera::Camera,
-    opts: &RenderOptions,
-    frame: &mut Frame,
-) -> f64 {
-    let start = Instant::now();
-    match backend {
-        Backend::Scalar => {
-            let p = scalar.get_or_insert_with(|| Prepared::new(scene));
-            p.scene.camera = camera;
-            p.render_into(opts, frame);
-        }
-        Backend::Simd => {
-            simd.scene.camera = camera;
-            simd.render_into(opts, frame);
-        }
-        Backend::Reference => {
-            let mut s = scene.clone();
-            s.camera = camera;
-            crate::render::render_into(&s, opts, frame);
-        }
-    }
-    start.elapsed().as_secs_f64() * 1e3
 }
 
 /// Shows `buffer` (0RGB, `size` pixels) in the window.
