@@ -1,4 +1,4 @@
-//! The scene language: every vocabulary item of DESIGN §3, and the errors of bad scripts.
+//! The scene language: every vocabulary item, and the errors of bad scripts.
 
 use octomarch::compile::compile;
 use octomarch::march::{EpsilonMode, NormalMode};

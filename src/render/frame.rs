@@ -206,7 +206,7 @@ impl Frame {
     }
 }
 
-/// Colour byte from a value in [0, 1]: clamp, then round to nearest (DESIGN §2).
+/// Colour byte from a value in [0, 1]: clamp, then round to nearest.
 #[inline]
 pub(crate) fn to_byte(v: f64) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8

@@ -173,8 +173,7 @@ impl<T: Real> Prepared<T> {
     pub fn update(&mut self, scene: &Scene) -> bool {
         let same = scene.march == self.scene.march
             && scene.default_material == self.scene.default_material
-            && (std::sync::Arc::ptr_eq(scene.sdf.shared(), self.scene.sdf.shared())
-                || format!("{:?}", scene.sdf) == format!("{:?}", self.scene.sdf));
+            && scene.sdf == self.scene.sdf;
         if !same {
             *self = Prepared { bisect: self.bisect, ..Prepared::new(scene) };
             return true;

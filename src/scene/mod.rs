@@ -14,7 +14,7 @@ use crate::shade::{Light, Lighting};
 use glam::DVec3;
 
 /// Everything needed to render a picture.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The shape.
     pub sdf: Sdf,

@@ -1,4 +1,4 @@
-//! The Rhai scene language (DESIGN §3): a thin binding over the builder API, with limits that make
+//! The Rhai scene language: a thin binding over the builder API, with limits that make
 //! untrusted scripts safe, and errors that carry `FILE:LINE:COL`.
 
 use super::Scene;
@@ -495,7 +495,7 @@ impl SceneScript {
     /// re-evaluate it every frame.
     pub fn is_animated(&self, t: f64) -> bool {
         match (self.eval(t), self.eval(t + 0.731)) {
-            (Ok(a), Ok(b)) => format!("{a:?}") != format!("{b:?}"),
+            (Ok(a), Ok(b)) => a != b,
             _ => true,
         }
     }

@@ -46,7 +46,8 @@ pub struct Sdf {
     depth: usize,
 }
 
-/// A primitive shape (leaf of the tree). Sizes are half extents; see DESIGN §2 for axes.
+/// A primitive shape (leaf of the tree). Sizes are half extents; +Y is up, shapes with an axis
+/// (cylinder, cone, torus) stand along it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Primitive {
     /// Sphere of radius `r` at the origin.
@@ -72,7 +73,7 @@ pub enum Primitive {
 }
 
 /// One node of the tree.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Node {
     /// A primitive shape.
     Primitive(Primitive),
@@ -104,6 +105,14 @@ pub enum Node {
     Bend { child: Sdf, k: f64 },
     /// Assigns a material to everything below.
     Material { child: Sdf, material: Material },
+}
+
+/// Trees are equal when they have the same shape and numbers; shared subtrees compare by
+/// pointer first, so comparing a tree with itself (or with an edit sharing most of it) is cheap.
+impl PartialEq for Sdf {
+    fn eq(&self, o: &Sdf) -> bool {
+        Arc::ptr_eq(&self.node, &o.node) || (self.count == o.count && self.depth == o.depth && *self.node == *o.node)
+    }
 }
 
 impl Sdf {
@@ -219,5 +228,20 @@ impl Primitive {
             Primitive::Ellipsoid { .. } => "ellipsoid",
             Primitive::Cone { .. } => "cone",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trees_compare_by_shape_and_numbers() {
+        let build = |r: f64| sphere(r).unwrap().union(&cube(0.5).unwrap()).rotate_y(0.3).unwrap();
+        let (a, b, c) = (build(1.0), build(1.0), build(1.5));
+        assert!(a == b, "built twice, the same tree");
+        assert!(a != c, "one radius differs");
+        assert!(a != a.translate(DVec3::X).unwrap(), "one more node");
+        assert!(a == a.clone(), "shared");
     }
 }

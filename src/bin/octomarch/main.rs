@@ -1,4 +1,4 @@
-//! The `octomarch` command line (DESIGN §4). Exit codes: 0 success, 1 failure while running,
+//! The `octomarch` command line. Exit codes: 0 success, 1 failure while running,
 //! 2 bad input or usage. `--json` prints one JSON object on stdout; human text goes to stderr.
 
 mod args;
