@@ -1,6 +1,7 @@
 //! Sphere tracing. One masked marcher serves every lane type: with `f32` and the article's
-//! settings it is the article's loop exactly (one ray); with `f32x8` or `f32x16` it marches a packet and
-//! retires lanes by mask; with `f64` and tight settings it is the reference.
+//! settings it is the article's loop exactly (one ray); with a packet type (`f32x8`, `f32x16`, a
+//! `Pair` of them) it marches a packet and retires lanes by mask; with `f64` and tight settings it
+//! is the reference.
 
 mod batch;
 mod cone;

@@ -1,5 +1,5 @@
 //! Rendering: a scene compiled for one lane type, bands of rows spread over the cores with rayon,
-//! blocks that cannot see the scene filled, 4×4- or 4×2-pixel packets (single pixels for the scalar
+//! blocks that cannot see the scene filled, 8×4- or 4×4-pixel packets (single pixels for the scalar
 //! backend) marched on the tree pruned per tile, and shaded.
 
 mod band;
@@ -22,8 +22,8 @@ use std::time::Instant;
 pub enum Backend {
     /// One ray at a time in f32: the baseline and the oracle.
     Scalar,
-    /// Packets of rays: [`SimdLanes`](crate::SimdLanes) (sixteen lanes with AVX-512, eight
-    /// elsewhere).
+    /// Packets of rays: [`SimdLanes`](crate::SimdLanes) (32 lanes with AVX-512, sixteen
+    /// elsewhere: two registers a call).
     Simd,
     /// The f64 reference renderer ([`render_reference`](crate::quality::render_reference)): the
     /// ground truth the others are measured against, slow.
