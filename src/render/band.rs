@@ -134,6 +134,8 @@ struct Band<'a, T: Real> {
     clip: Option<RayClip<T>>,
     /// How far hit points may lie off the surface (the frame's culling slack).
     slack: f64,
+    /// Where a packet is wider than a cone cell: its lanes in the left cell.
+    left_cell: T::Mask,
 }
 
 impl<T: Real> Band<'_, T> {
@@ -170,7 +172,13 @@ impl<T: Real> Band<'_, T> {
     #[inline(always)]
     fn packet_rays(&self, tile: &Tile, (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
         let m = &self.p.scene.march;
-        let cone_start = T::splat(tile.cones[cone_index(cone_cell::<T>(), px - tile.x0, py)]);
+        let cell = cone_cell::<T>();
+        let k = cone_index(cell, px - tile.x0, py);
+        let cone_start = if packet_shape::<T>().0 > cell.0 {
+            T::select(self.left_cell, T::splat(tile.cones[k]), T::splat(tile.cones[k + 1]))
+        } else {
+            T::splat(tile.cones[k])
+        };
         let dir = self.dirs.dirs((px as f64, (y0 + py) as f64));
         let (b0, b1) = match &self.clip {
             Some(clip) => clip.interval(&dir),
@@ -216,6 +224,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
         clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
         slack: ctx.cull.map_or(0.0, |(planes, _)| planes.slack()),
+        left_cell: T::mask_from_bits((0..T::LANES).filter(|i| i % pw < cone_cell::<T>().0).fold(0, |a, i| a | 1 << i)),
     };
     let background = band.packets.background_rgba;
     stats.rays += (out.width * out.rows) as u64;

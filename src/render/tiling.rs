@@ -17,16 +17,15 @@ pub(crate) const TILE_H: usize = BLOCK;
 // A tile's rays are one batch.
 const _: () = assert!(TILE_W * TILE_H <= BATCH);
 
-/// Most cones a tile marches: two rows of eight.
-pub(crate) const MAX_CONES: usize = 2 * TILE_BLOCKS;
+/// Most cones a tile marches: two rows of sixteen 4×4 cells.
+pub(crate) const MAX_CONES: usize = 4 * TILE_BLOCKS;
 
-/// The pixels one cone covers for lane type `T`: an 8×4 cell where a packet has 32 lanes (a tile's
-/// sixteen cones then fill half a packet evaluation instead of a quarter, and each is narrower, so
-/// it gets closer to the surfaces), a whole 8×8 block otherwise. Either way a packet lies inside
-/// one cell.
+/// The pixels one cone covers for lane type `T`: a 4×4 cell where a packet has 32 lanes (a tile's
+/// 32 cones then fill one packet evaluation, and each is narrow, so it stops close to the
+/// surfaces; an 8×4 packet spans two cells), a whole 8×8 block otherwise.
 #[inline]
 pub(crate) fn cone_cell<T: crate::lanes::Real>() -> (usize, usize) {
-    if T::LANES >= 32 { (BLOCK, BLOCK / 2) } else { (BLOCK, BLOCK) }
+    if T::LANES >= 32 { (BLOCK / 2, BLOCK / 2) } else { (BLOCK, BLOCK) }
 }
 
 /// Index of the cone cell (`cell` pixels) holding pixel `(dx, dy)` of a tile (offsets from its
