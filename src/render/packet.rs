@@ -5,7 +5,7 @@ use super::band::{BandOut, PhaseClock, packet_shape};
 use super::frame::{heat, to_byte};
 use super::{Phase, Prepared, Stats, View};
 use crate::compile::{Eval, TileTree};
-use crate::lanes::{Real, V3, set_lanes};
+use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
 use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
 use glam::DVec3;
@@ -111,10 +111,15 @@ pub(crate) fn shade_packet<T: Real>(
     if view == View::Steps {
         shown = heat(lane_steps * T::splat(1.0 / march_s.max_steps as f64));
     }
-    // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
-    let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
-    let packed = (byte(shown.x) + byte(shown.y) * T::splat(256.0) + byte(shown.z) * T::splat(65536.0)).to_f32_lanes();
-    let rgba = packed.map(|v| v as u32 | 0xff00_0000);
+    let rgba = if hits == 0 && view != View::Steps {
+        // Nothing hit: the background's pixel, without lane arithmetic.
+        [ctx.background_rgba; MAX_LANES]
+    } else {
+        // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
+        let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
+        let packed = byte(shown.x) + byte(shown.y) * T::splat(256.0) + byte(shown.z) * T::splat(65536.0);
+        packed.to_f32_lanes().map(|v| v as u32 | 0xff00_0000)
+    };
     store_rows::<T, u8, 4>(out.rgba, valid, corner, out.width, |i| rgba[i].to_le_bytes());
     if let Some(depth) = out.depth.as_deref_mut() {
         let d = T::select(hit, t, T::splat(f64::INFINITY)).to_f32_lanes();
