@@ -28,7 +28,7 @@ fn random_scenes_match_the_reference() {
 
 /// The harder mix (floors looked along, nested warps, thin shells, scales down to 0.01 on an
 /// axis). The goal is none over 1 % and at most 2 % of scenes over 0.1 %; not there yet (measured
-/// on these seeds: 2 over 1 %, 15 of 64 over 0.1 %, worst 2.4 %, mostly warps of unbounded or
+/// on these seeds: 1 over 1 %, 15 of 64 over 0.1 %, worst 2.2 %, mostly warps of unbounded or
 /// strongly scaled children whose rays still crawl to the step cap), so this holds the line.
 #[test]
 fn hard_random_scenes_stay_within_their_bounds() {
@@ -37,7 +37,7 @@ fn hard_random_scenes_stay_within_their_bounds() {
     let over_1 = r.iter().filter(|x| x.0 > 0.01).count();
     eprintln!("hard: {} scenes, {over_01} over 0.1 %, {over_1} over 1 %, worst {:?}", r.len(), &r[..r.len().min(5)]);
     assert!(r.len() >= 50, "only {} seeds gave scenes", r.len());
-    assert!(over_1 <= 2, "{over_1} hard scenes over 1 %: {:?}", &r[..over_1]);
+    assert!(over_1 <= 1, "{over_1} hard scenes over 1 %: {:?}", &r[..over_1]);
     assert!(over_01 <= 15, "{over_01} of {} hard scenes over 0.1 %", r.len());
     assert!(r[0].0 <= 0.03, "worst hard scene {:?}", r[0]);
 }

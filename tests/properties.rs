@@ -40,10 +40,18 @@ fn analytic_values() {
     // Uniform scale keeps exactness: a unit sphere scaled by 1.2 is a sphere of radius 1.2.
     let scaled = f64_eval(&sphere(1.0).unwrap().scale(1.2).unwrap());
     assert!((scaled(dvec3(0.0, 3.0, 0.0)) - 1.8).abs() < 1e-12);
-    // The article's non-uniform example: x halved, the min-factor correction never overestimates.
+    // The article's non-uniform example, x halved: compiled as the ellipsoid (0.5, 1, 1), whose
+    // bound is at least the min-factor correction's and never above the true distance. Above the
+    // pole the cylinder around the ellipsoid makes it exact (the min-factor bound says 0.5).
     let squashed = f64_eval(&sphere(1.0).unwrap().scale_xyz(dvec3(0.5, 1.0, 1.0)).unwrap());
-    assert!((squashed(dvec3(0.0, 2.0, 0.0)) - 0.5).abs() < 1e-12);
-    assert!(squashed(dvec3(2.0, 0.0, 0.0)) <= 1.5);
+    assert!((squashed(dvec3(0.0, 2.0, 0.0)) - 1.0).abs() < 1e-12);
+    let beside = squashed(dvec3(2.0, 0.0, 0.0));
+    assert!((0.75..=1.5).contains(&beside), "{beside}: between the min-factor bound and the true distance");
+    // A squashed sphere's rim: 0.01 outside a disc of radius 2 and half thickness 0.001, the
+    // min-factor bound says 5e-6; the ellipsoid's bound is within the thickness of the truth.
+    let disc = f64_eval(&sphere(1.0).unwrap().scale_xyz(dvec3(2.0, 0.001, 2.0)).unwrap());
+    let rim = disc(dvec3(2.01, 0.0, 0.0));
+    assert!(rim <= 0.01 + 1e-12 && rim >= 0.009, "{rim}");
 }
 
 /// For an exact SDF, stepping from p against the gradient by f(p) lands on the surface. With the

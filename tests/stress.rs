@@ -18,9 +18,9 @@ const CASES: &[(&str, f64, f64, &str)] = &[
     ("tiny_far_sphere", 0.0005, 60.0, "a few pixels across"),
     ("twist_bend", 0.0005, 45.0, "local Lipschitz correction of the warps, raised to the box distance far away"),
     ("union400", 0.0005, 42.0, "the hierarchy skips far children exactly"),
-    // Not yet within 0.1 %: the min-factor bound of a 1000:1 scale is below ε within ~1000 ε of
-    // the disc's rim, so rays that pass the rim closely stop there (a ring of phantom pixels).
-    ("disc_needle", 0.02, 24.0, "non-uniform scales 1000:1 at their rims (known phantom ring)"),
+    // The min-factor bound of a 1000:1 scale is below ε within ~1000 ε of the disc's rim (a ring
+    // of phantom pixels, 1.36 %, before scaled spheres became ellipsoids with cylinder bounds).
+    ("disc_needle", 0.0005, 45.0, "scaled spheres are ellipsoids, bounded within their thickness at the rim"),
 ];
 
 /// Issue regression: nested twists and a bend under smooth blends, default settings. Background

@@ -63,6 +63,14 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
             let (s, inv) = (T::splat(*s), T::splat(1.0 / *s));
             Box::new(move |p| f(&(*p * inv)) * s)
         }
+        Node::ScaleXyz { child, s } if let Some((prim, offset)) = scaled_primitive(child, *s) => {
+            let f = primitive::<T>(&prim);
+            if offset == DVec3::ZERO {
+                return f;
+            }
+            let off = V3::<T>::splat(offset);
+            Box::new(move |p| f(&(*p - off)))
+        }
         Node::ScaleXyz { child, s } => {
             let f = node::<T>(child);
             let inv = V3::<T>::splat(DVec3::ONE / *s);
@@ -128,6 +136,25 @@ fn with_far_field<T: Real>(s: &Sdf, warped: impl Fn(&V3<T>) -> T + Send + Sync +
     let ((cx, hx), (cy, hy), (cz, hz)) = (axis(0), axis(1), axis(2));
     let (c, h) = (V3::<T>::splat(DVec3::new(cx, cy, cz)), V3::<T>::splat(DVec3::new(hx, hy, hz)));
     Box::new(move |p| warped(p).max(box_distance(*p - c, h)))
+}
+
+/// A non-uniform scale of a sphere, an ellipsoid or a box (perhaps translated first, as a tree
+/// moved around the camera has it), as that primitive with scaled sizes and the offset it then
+/// needs: exact for the box, and for the others the ellipsoid's bound, much tighter near a
+/// squashed sphere's rim than the min-factor bound of a scaled child (the same surface either way).
+fn scaled_primitive(child: &Sdf, s: DVec3) -> Option<(Primitive, DVec3)> {
+    let (leaf, offset) = match child.node() {
+        Node::Rigid { child, rot, offset } if *rot == glam::DMat3::IDENTITY => (child, *offset),
+        _ => (child, DVec3::ZERO),
+    };
+    let prim = match leaf.node() {
+        Node::Primitive(Primitive::Sphere { r }) => Primitive::Ellipsoid { radii: s * *r },
+        Node::Primitive(Primitive::Ellipsoid { radii }) => Primitive::Ellipsoid { radii: s * *radii },
+        Node::Primitive(Primitive::Box { half }) => Primitive::Box { half: s * *half },
+        _ => return None,
+    };
+    // p/s − o lies in the child where p − s·o lies in the scaled primitive.
+    Some((prim, s * offset))
 }
 
 fn primitive<T: Real>(p: &Primitive) -> Eval<T> {

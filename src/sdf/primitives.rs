@@ -139,10 +139,13 @@ pub(crate) enum Leaf<T> {
     Octahedron {
         s: T,
     },
-    /// `inv` = 1 / radii, `scale` = the smallest radius.
+    /// `inv` = 1 / radii, `scale` = the smallest radius; `flat` and `long` the capped cylinders
+    /// around it along its shortest and its longest axis.
     Ellipsoid {
         inv: V3<T>,
         scale: T,
+        flat: Around<T>,
+        long: Around<T>,
     },
     /// The capped cone's corner `q = (h·tan θ, −h)`, with 1 / |q|² and 1 / q.x.
     Cone {
@@ -171,9 +174,12 @@ impl<T: Real> Leaf<T> {
             Primitive::Torus { major, minor } => Leaf::Torus { major: c(major), minor: c(minor) },
             Primitive::Plane { normal, offset } => Leaf::Plane { normal: V3::splat(normal), offset: c(offset) },
             Primitive::Octahedron { s } => Leaf::Octahedron { s: c(s) },
-            Primitive::Ellipsoid { radii } => {
-                Leaf::Ellipsoid { inv: V3::splat(DVec3::ONE / radii), scale: c(radii.min_element()) }
-            }
+            Primitive::Ellipsoid { radii } => Leaf::Ellipsoid {
+                inv: V3::splat(DVec3::ONE / radii),
+                scale: c(radii.min_element()),
+                flat: Around::new(radii, radii.min_position()),
+                long: Around::new(radii, radii.max_position()),
+            },
             Primitive::Cone { angle, height } => {
                 let (qx, qy) = (height * angle.tan(), -height);
                 let inv_qq = 1.0 / (qx * qx + qy * qy);
@@ -189,11 +195,7 @@ impl<T: Real> Leaf<T> {
             Leaf::Sphere { r } => p.length() - r,
             Leaf::Box { half } => box_distance(p, half),
             Leaf::RoundBox { inner, r } => box_distance(p, inner) - r,
-            Leaf::Cylinder { r, half_h } => {
-                let dx = len2(p.x, p.z) - r;
-                let dy = p.y.abs() - half_h;
-                dx.max(dy).min(T::zero()) + len2(dx.max(T::zero()), dy.max(T::zero()))
-            }
+            Leaf::Cylinder { r, half_h } => capped_cylinder(p.y, len2(p.x, p.z), r, half_h),
             Leaf::Capsule { a, ba, inv, r } => {
                 let pa = p - a;
                 let h = (pa.dot(ba) * inv).clamp(T::zero(), T::one());
@@ -202,8 +204,16 @@ impl<T: Real> Leaf<T> {
             Leaf::Torus { major, minor } => len2(len2(p.x, p.z) - major, p.y) - minor,
             Leaf::Plane { normal, offset } => p.dot(normal) - offset,
             Leaf::Octahedron { s } => octahedron_distance(p, s),
-            // |p / r| − 1 has Lipschitz constant 1 / min(r): scaling by min(r) makes it a safe bound.
-            Leaf::Ellipsoid { inv, scale } => (p.mul_elem(inv).length() - T::one()) * scale,
+            // |p / r| − 1 has Lipschitz constant 1 / min(r): scaling by min(r) makes it a safe bound,
+            // but one that is min(r)/max(r) of the distance near the rim of a flat or thin
+            // ellipsoid. Each cylinder around it is a shape holding it, so its exact distance is
+            // also a bound (outside, no larger than the ellipsoid's; inside, negative and no
+            // nearer zero); the largest of the three is one too, still 1-Lipschitz, and within the
+            // smallest radius of the true distance near a disc's rim or a needle's side.
+            Leaf::Ellipsoid { inv, scale, flat, long } => {
+                // The min-factor bound last: a NaN coordinate gives NaN, as the bound alone did.
+                flat.distance(p).max(long.distance(p)).max((p.mul_elem(inv).length() - T::one()) * scale)
+            }
             Leaf::Cone { height, qx, qy, inv_qq, inv_qx } => {
                 // Inigo Quilez's exact capped cone, apex moved from the origin to (0, h, 0).
                 let wx = len2(p.x, p.z);
@@ -219,6 +229,41 @@ impl<T: Real> Leaf<T> {
             }
         }
     }
+}
+
+/// A capped cylinder around an ellipsoid, along one of its axes: radius the larger of the other
+/// two radii, half height the radius along the axis.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Around<T> {
+    axis: usize,
+    r: T,
+    half_h: T,
+}
+
+impl<T: Real> Around<T> {
+    fn new(radii: DVec3, axis: usize) -> Self {
+        let r = (0..3).filter(|&a| a != axis).map(|a| radii[a]).fold(0.0, f64::max);
+        Around { axis, r: T::splat(r), half_h: T::splat(radii[axis]) }
+    }
+    /// Exact distance to the cylinder.
+    #[inline(always)]
+    fn distance(&self, p: V3<T>) -> T {
+        let (along, across) = match self.axis {
+            0 => (p.x, len2(p.y, p.z)),
+            1 => (p.y, len2(p.x, p.z)),
+            _ => (p.z, len2(p.x, p.y)),
+        };
+        capped_cylinder(along, across, self.r, self.half_h)
+    }
+}
+
+/// Exact distance to a capped cylinder of radius `r` and half height `half_h`, from a point
+/// `along` its axis and `across` it.
+#[inline(always)]
+fn capped_cylinder<T: Real>(along: T, across: T, r: T, half_h: T) -> T {
+    let dx = across - r;
+    let dy = along.abs() - half_h;
+    dx.max(dy).min(T::zero()) + len2(dx.max(T::zero()), dy.max(T::zero()))
 }
 
 /// Inigo Quilez's exact octahedron, branch-free: the three "which face region" cases become masks.
