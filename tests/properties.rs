@@ -51,7 +51,7 @@ fn analytic_values() {
     // min-factor bound says 5e-6; the ellipsoid's bound is within the thickness of the truth.
     let disc = f64_eval(&sphere(1.0).unwrap().scale_xyz(dvec3(2.0, 0.001, 2.0)).unwrap());
     let rim = disc(dvec3(2.01, 0.0, 0.0));
-    assert!(rim <= 0.01 + 1e-12 && rim >= 0.009, "{rim}");
+    assert!((0.009..=0.01 + 1e-12).contains(&rim), "{rim}");
 }
 
 /// For an exact SDF, stepping from p against the gradient by f(p) lands on the surface. With the
