@@ -96,8 +96,9 @@ impl<T: Real> EffectsCull<T> {
                     return None;
                 }
                 let longest = (span.max - span.min).length() + 0.5;
-                // A power of two, so that moving lights rarely change it (and the compiled variants).
-                2f64.powi(((longest / k).max(0.5) * 1.001).log2().ceil() as i32)
+                // Rounded up to a quarter octave, so that moving lights rarely change it (and the
+                // compiled variants) while the reach box stays within 19 % of the needed slack.
+                2f64.powf((4.0 * ((longest / k).max(0.5) * 1.001).log2()).ceil() / 4.0)
             }
             None if lighting.ao.is_some() => AO_SLACK,
             None => return None,
