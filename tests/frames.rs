@@ -155,3 +155,24 @@ fn depth_and_steps_only_on_demand() {
     assert_eq!(colour.rgba, all.rgba);
     assert_eq!(all.depth.iter().filter(|d| d.is_finite()).count() as u64, all.stats.hits);
 }
+
+/// A chain of smooth blends as deep as a script may build (each level a closure frame holding a
+/// few packets) compiles and renders on every backend without overflowing a worker's stack, and
+/// the SIMD frame agrees with the scalar one.
+#[test]
+fn the_deepest_scripted_tree_renders() {
+    use octomarch::{Camera, DVec3, Scene, sphere};
+    let mut s = sphere(0.3).expect("valid");
+    for i in 1..990 {
+        let ball = sphere(0.3).expect("valid").translate(DVec3::new(0.01 * i as f64, 0.05 * (i % 7) as f64, 0.0));
+        s = s.smooth_union(&ball.expect("valid"), 0.2).expect("valid");
+    }
+    assert!(s.depth() >= 990);
+    let mut scene = Scene::new(s);
+    scene.camera = Camera::look_at(DVec3::new(5.0, 1.0, 12.0), DVec3::new(5.0, 0.15, 0.0), 60.0);
+    let opts = RenderOptions::new(96, 54).with_outputs(Outputs::ALL);
+    let simd = render(&scene, &opts);
+    let scalar = render(&scene, &opts.with_backend(Backend::Scalar));
+    assert!(simd.stats.hits > 100, "the chain is in view: {} hits", simd.stats.hits);
+    assert!(hit_mismatch(&simd, &scalar) <= 0.001);
+}

@@ -113,6 +113,37 @@ impl<T: Real> EffectsCull<T> {
     }
 }
 
+/// Trees deeper than this render on workers with larger stacks (see [`Prepared::render_into`]).
+const DEEP_TREE: usize = 64;
+/// Stack a tree level may need on a worker: measured, a 900-deep chain of smooth unions
+/// overflowed 2 MiB with 32-lane packets; this leaves a wide margin.
+const STACK_PER_LEVEL: usize = 16 << 10;
+
+/// Stack for a thread that compiles or evaluates a tree `depth` levels deep.
+fn stack_for(depth: usize) -> usize {
+    STACK_PER_LEVEL * depth + (2 << 20)
+}
+
+/// Runs `f` where a tree `depth` levels deep has stack for its recursion: on this thread, or for
+/// deep trees on a scoped thread with a larger stack (here, if that thread cannot start).
+fn with_stack_for<R: Send>(depth: usize, f: impl FnOnce() -> R + Send) -> R {
+    let mut f = Some(f);
+    if depth > DEEP_TREE {
+        let done = std::thread::scope(|s| {
+            let run = || f.take().map(|f| f());
+            let job = std::thread::Builder::new().stack_size(stack_for(depth)).spawn_scoped(s, run);
+            job.ok().map(|j| j.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+        });
+        if let Some(Some(r)) = done {
+            return r;
+        }
+    }
+    match f.take() {
+        Some(f) => f(),
+        None => unreachable!("the scoped thread ran `f` and returned its result"),
+    }
+}
+
 /// Smallest tree (nodes after simplification) marched as ray streams. Measured on the 2-core
 /// test machine: part 6 (26 nodes) 7 % faster streamed, the showcase 4 %; parts 2 and 4 (1 and 3
 /// nodes) 5–9 % slower, their evaluation being cheaper than a refill.
@@ -121,6 +152,11 @@ pub const STREAM_MIN_NODES: usize = 12;
 impl<T: Real> Prepared<T> {
     /// Simplifies and compiles `scene`'s tree for `T`.
     pub fn new(scene: &Scene) -> Self {
+        // Compiling recurses once per level of the tree, with packets in every frame.
+        with_stack_for(scene.sdf.depth(), || Self::compiled(scene))
+    }
+
+    fn compiled(scene: &Scene) -> Self {
         let origin = scene.camera.eye;
         let tree = relocate(&simplify(&scene.sdf), -origin);
         let mut lighting = scene.lighting.clone();
@@ -195,6 +231,23 @@ impl<T: Real> Prepared<T> {
     /// Renders into `frame` (resized to the options' size, with the options' buffers) on the
     /// current rayon pool.
     pub fn render_into(&self, opts: &RenderOptions, frame: &mut Frame) {
+        let depth = self.tree.depth();
+        if depth > DEEP_TREE {
+            // Each level of the tree is a closure frame holding a few packets: a chain of a
+            // thousand smooth blends overflows a default 2 MiB worker stack. Such trees render
+            // on workers with room for them (the pool lives for this frame only).
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(rayon::current_num_threads())
+                .stack_size(stack_for(depth))
+                .build();
+            if let Ok(pool) = pool {
+                return pool.install(|| self.render_frame(opts, frame));
+            }
+        }
+        self.render_frame(opts, frame)
+    }
+
+    fn render_frame(&self, opts: &RenderOptions, frame: &mut Frame) {
         let (w, h) = (opts.width as usize, opts.height as usize);
         frame.resize(opts.width, opts.height, opts.outputs);
         let rays = self.scene.camera.rays(opts.width, opts.height);

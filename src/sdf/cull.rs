@@ -112,7 +112,7 @@ impl CullTree {
     /// The same, with probes made by `probe` for interval pruning.
     pub fn with_probes(s: &Sdf, slack: f64, probe: Option<ProbeMaker<'_>>) -> CullTree {
         let mut next = 0;
-        let root = build(s, slack, probe, &mut next);
+        let root = build(s, slack, &mut Probes { make: probe, budget: PROBE_BUDGET }, &mut next);
         CullTree { root, slack, prunable: next }
     }
     /// The slack the boxes were built for.
@@ -161,39 +161,65 @@ fn bit(next: &mut u32) -> Option<u32> {
     b
 }
 
-fn build(s: &Sdf, slack: f64, probe: Option<ProbeMaker<'_>>, next: &mut u32) -> CullNode {
+/// Most nodes of all probed subtrees together: a probe compiles its subtree again, and nested
+/// blends (a chain built in a loop) would otherwise compile it once per level.
+const PROBE_BUDGET: usize = 4096;
+
+/// What may still be probed while a tree is built.
+struct Probes<'a> {
+    make: Option<ProbeMaker<'a>>,
+    /// Nodes left to probe.
+    budget: usize,
+}
+
+impl Probes<'_> {
+    /// Probes of `children`, all or none: while a drop bit is free at `next`, the budget holds
+    /// them and every one is 1-Lipschitz (only those lie within ±radius of their centre value).
+    fn of<const N: usize>(&mut self, children: [&Sdf; N], next: u32) -> Option<[Probe; N]> {
+        let make = self.make?;
+        let nodes: usize = children.iter().map(|c| c.node_count()).sum();
+        if next >= MAX_PRUNABLE || nodes > self.budget {
+            return None;
+        }
+        self.budget -= nodes;
+        children.iter().all(|c| c.lipschitz() <= 1.0).then(|| children.map(make))
+    }
+}
+
+fn build(s: &Sdf, slack: f64, probes: &mut Probes<'_>, next: &mut u32) -> CullNode {
     let aabb = bounds::level(s, slack);
-    // Only 1-Lipschitz subtrees lie within ±radius of their centre value over a ball.
-    let probe_of = |c: &Sdf| probe.filter(|_| c.lipschitz() <= 1.0).map(|make| make(c));
     match s.node() {
-        Node::Union(c) => CullNode::Union(aabb, c.iter().map(|c| (bit(next), build(c, slack, probe, next))).collect()),
+        Node::Union(c) => CullNode::Union(aabb, c.iter().map(|c| (bit(next), build(c, slack, probes, next))).collect()),
         Node::Intersect(c) => CullNode::Intersect(
             aabb,
             c.iter()
                 .map(|c| {
-                    let p = probe_of(c);
-                    (p.as_ref().and_then(|_| bit(next)), p, build(c, slack, probe, next))
+                    let p = probes.of([c], *next).map(|[p]| p);
+                    (p.as_ref().and_then(|_| bit(next)), p, build(c, slack, probes, next))
                 })
                 .collect(),
         ),
         Node::Smooth { blend, a, b, k } => {
-            let probes = probe_of(a).zip(probe_of(b));
-            let only_a = probes.as_ref().and_then(|_| bit(next));
+            let probes_ab = probes.of([a, b], *next).map(|[pa, pb]| (pa, pb));
+            let only_a = probes_ab.as_ref().and_then(|_| bit(next));
             // max(a, −b) is −b alone where b is far inside: not a node; only `a` is kept alone.
-            let only_b = probes.as_ref().filter(|_| *blend != Blend::Difference).and_then(|_| bit(next));
-            let (a, b) = (build(a, slack, probe, next), build(b, slack, probe, next));
-            CullNode::Smooth(aabb, Box::new(SmoothCull { blend: *blend, k: *k, a, b, probes, only_a, only_b }))
+            let only_b = probes_ab.as_ref().filter(|_| *blend != Blend::Difference).and_then(|_| bit(next));
+            let (a, b) = (build(a, slack, probes, next), build(b, slack, probes, next));
+            CullNode::Smooth(
+                aabb,
+                Box::new(SmoothCull { blend: *blend, k: *k, a, b, probes: probes_ab, only_a, only_b }),
+            )
         }
         Node::Difference(a, b) => {
             // Where b ≥ slack, max(a, −b) equals a wherever either is near zero: b can go.
-            let (a, b) = (build(a, slack, probe, next), build(b, slack, probe, next));
+            let (a, b) = (build(a, slack, probes, next), build(b, slack, probes, next));
             CullNode::Difference(aabb, Box::new(a), Box::new(b), bit(next))
         }
         Node::Rigid { child, rot, offset } => {
-            CullNode::Rigid(aabb, *rot, *offset, Box::new(build(child, slack, probe, next)))
+            CullNode::Rigid(aabb, *rot, *offset, Box::new(build(child, slack, probes, next)))
         }
-        Node::Scale { child, s: k } => CullNode::Scale(aabb, *k, Box::new(build(child, slack / k, probe, next))),
-        Node::Material { child, .. } => CullNode::Material(Box::new(build(child, slack, probe, next))),
+        Node::Scale { child, s: k } => CullNode::Scale(aabb, *k, Box::new(build(child, slack / k, probes, next))),
+        Node::Material { child, .. } => CullNode::Material(Box::new(build(child, slack, probes, next))),
         _ => CullNode::Opaque(aabb),
     }
 }
