@@ -5,7 +5,7 @@
 //! The data path: a [`Scene`] (from the Rust builder API or a Rhai script) holds an [`Sdf`] tree;
 //! the tree is [simplified](sdf::simplify) and [compiled](compile::compile) into closures over a
 //! lane type ([`f32`], [`f64`], [`f32x8`], [`f32x16`] or a [`Pair`] of them); the
-//! [renderer](render) spreads bands of rows over the cores, fills the 8×8 blocks that cannot see
+//! [renderer](mod@render) spreads bands of rows over the cores, fills the 8×8 blocks that cannot see
 //! the scene with the background, marches each 64×8 tile's packets ([`SimdLanes`]: 8×4 pixels as
 //! `Pair<f32x16>` with AVX-512, 4×4 as `Pair<f32x8>` elsewhere) with masked early termination on
 //! the tree pruned for that tile, shades the hits and writes a [`Frame`].

@@ -15,7 +15,7 @@ pub type Eval<T> = Box<dyn Fn(&V3<T>) -> T + Send + Sync>;
 pub const MAX_COORD: f64 = 1e12;
 
 /// Compiles a (preferably [simplified](crate::sdf::simplify)) tree into a closure over `T`.
-/// Finite points always give finite distances: coordinates are clamped to ±[`MAX_COORD`].
+/// Finite points always give finite distances: coordinates are clamped to ±`MAX_COORD` (1e12).
 pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
     let f = node::<T>(s);
     let lim = T::splat(MAX_COORD);

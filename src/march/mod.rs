@@ -102,7 +102,7 @@ impl<T: Real> MarchResult<T> {
 }
 
 /// Marches rays `origin + t·dir` for `t` in `[t0, t1)`, lanes in `active` only, all lanes of
-/// the packet together until the last one stops (see [`LaneState::step`] for one step).
+/// the packet together until the last one stops (see `LaneState::step` for one step).
 ///
 /// At the cap, [`StepCap::Best`] keeps the point of smallest `d/t` seen if it lies within a
 /// pixel's footprint of the surface.

@@ -22,7 +22,7 @@ use std::time::Instant;
 pub enum Backend {
     /// One ray at a time in f32: the baseline and the oracle.
     Scalar,
-    /// Packets of rays: [`SimdLanes`](crate::SimdLanes) (32 lanes with AVX-512, sixteen
+    /// Packets of rays: [`SimdLanes`] (32 lanes with AVX-512, sixteen
     /// elsewhere: two registers a call).
     Simd,
     /// The f64 reference renderer ([`render_reference`](crate::quality::render_reference)): the

@@ -43,7 +43,7 @@ pub struct Prepared<T: Real> {
     pub single: Option<Eval<f32>>,
     /// Whether tiles are marched as ray streams (lanes refilled as rays stop) rather than packet
     /// by packet: chosen when the tree is large enough that a packet evaluation costs more than
-    /// the scalar work of refilling lanes (see [`STREAM_MIN_NODES`]).
+    /// the scalar work of refilling lanes (see `STREAM_MIN_NODES`).
     pub stream: bool,
     /// Whether tiles and blocks that cannot see the scene are filled without rays, and tiles
     /// march the tree pruned for them (off for the reference, which marches everything).
