@@ -1,6 +1,6 @@
 //! # octomarch
 //!
-//! Signed-distance-function scenes rendered by sphere tracing on the CPU, eight rays at a time.
+//! Signed-distance-function scenes rendered by sphere tracing on the CPU, in SIMD packets of rays.
 //!
 //! The data path: a [`Scene`] (from the Rust builder API or a Rhai script) holds an [`Sdf`] tree;
 //! the tree is [simplified](sdf::simplify) and [compiled](compile::compile) into closures over a

@@ -163,6 +163,9 @@ fn bad_input_exits_2_and_writes_nothing() {
         &["render", "part1", "--backend", "quantum"],
         &["render", "part1", "--view", "xray"],
         &["render", "part1", "--threads", "5000"],
+        &["render", "part1", "--threads", "-1"],
+        &["render", "part1", "--size", "-640x360"],
+        &["render", "part1", "--size", "8x8", "-o", "picture.jpg"],
         &["render", "part1", "--size", "8x8", "-o", "/no/such/dir/x.png"],
         &["bench", "part1", "--frames", "0"],
         &["frobnicate"],
@@ -171,6 +174,7 @@ fn bad_input_exits_2_and_writes_nothing() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains("error"), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: one line, got {err}");
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     }
     assert_eq!(std::fs::read(d.join("keep.png")).unwrap(), b"precious");

@@ -7,7 +7,7 @@ fn long_version() -> &'static str {
     Box::leak(format!("{} (simd: {})", env!("CARGO_PKG_VERSION"), octomarch::simd_level()).into_boxed_str())
 }
 
-/// Signed-distance-function scenes, sphere-traced on the CPU eight rays at a time.
+/// Signed-distance-function scenes, sphere-traced on the CPU in SIMD packets of rays.
 #[derive(Parser, Debug)]
 #[command(name = "octomarch", version, long_version = long_version())]
 pub struct Cli {
@@ -40,7 +40,7 @@ pub struct SceneArgs {
     #[arg(default_value = "part6")]
     pub scene: String,
     /// Image size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "640x360")]
+    #[arg(long, default_value = "640x360", allow_hyphen_values = true)]
     pub size: String,
     /// Scene time in seconds (the script's `t`).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -58,7 +58,7 @@ pub struct RenderArgs {
     #[arg(long, default_value = "simd")]
     pub backend: String,
     /// Worker threads (0 = one per core).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub threads: usize,
     /// color, depth, steps, normals, or error (against the f64 reference).
     #[arg(long, default_value = "color")]
@@ -73,7 +73,7 @@ pub struct BenchArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Frames per backend.
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = 7, allow_negative_numbers = true)]
     pub frames: usize,
     /// Configurations to time, comma-separated: scalar (one thread), simd1 (SIMD, one thread),
     /// simd (SIMD, every core), fill (filling the colour buffer, one thread: the floor).
@@ -108,7 +108,7 @@ pub struct ParetoArgs {
     #[arg(short, long, default_value = "pareto")]
     pub output: String,
     /// Timed renders per setting (the median is kept).
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
     pub repeats: usize,
     /// Print one JSON object on stdout.
     #[arg(long)]
@@ -124,7 +124,7 @@ pub struct CheckArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub time: f64,
     /// Points sampled at the root (each other node gets an eighth, at least 64).
-    #[arg(long, default_value_t = 20_000)]
+    #[arg(long, default_value_t = 20_000, allow_negative_numbers = true)]
     pub samples: usize,
     /// Print one JSON object on stdout.
     #[arg(long)]
@@ -137,7 +137,7 @@ pub struct WindowArgs {
     #[arg(default_value = "part6")]
     pub scene: String,
     /// Window size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1280x720")]
+    #[arg(long, default_value = "1280x720", allow_hyphen_values = true)]
     pub size: String,
     /// Start time in seconds.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]

@@ -24,6 +24,15 @@ pub fn write_png(frame: &Frame, path: &str) -> Result<(), Failure> {
     if path.is_empty() || target.is_dir() {
         return Err(Failure::input(format!("-o: '{path}' is not a file path")));
     }
+    // PNG bytes under another format's name would mislead every viewer that trusts the name.
+    if let Some(ext) = target.extension().map(|e| e.to_string_lossy().to_lowercase())
+        && ext != "png"
+        && (!target.exists() || target.is_file())
+    {
+        return Err(Failure::input(format!(
+            "-o: octomarch writes PNG images; '{path}' names a .{ext} file (use .png)"
+        )));
+    }
     if target.exists() && !target.is_file() {
         let mut bytes = Vec::new();
         frame
