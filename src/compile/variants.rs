@@ -5,7 +5,7 @@
 use super::{Eval, compile};
 use crate::lanes::Real;
 use crate::lanes::V3;
-use crate::sdf::{Ball, CullTree, Dropped, Frustum, Probe, Sdf};
+use crate::sdf::{Aabb, Ball, CullTree, Dropped, Frustum, Probe, Sdf};
 use std::collections::HashMap;
 use std::sync::{Arc, RwLock};
 
@@ -87,6 +87,11 @@ impl<T: Real> Variants<T> {
         }
         let v = cache.entry(dropped).or_insert_with(|| Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped))));
         TileTree::Pruned(v.clone())
+    }
+    /// The tree to evaluate inside the box `b` (shadow and occlusion rays: the box is both the
+    /// frustum and the region of the interval pruning).
+    pub fn for_box(&self, b: &Aabb) -> TileTree<T> {
+        self.for_region(&Frustum::from_box(b), Ball::around(b))
     }
     /// Variants compiled so far.
     pub fn compiled(&self) -> usize {

@@ -12,7 +12,7 @@ use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
 use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts};
-use crate::sdf::{Aabb, Ball, Frustum, RayClip};
+use crate::sdf::{Aabb, Ball, RayClip};
 use crate::shade::AO_REACH;
 use glam::DVec3;
 use std::time::Instant;
@@ -153,14 +153,14 @@ impl<T: Real> Band<'_, T> {
         // Hit points lie within the frame's slack of a surface (see `EffectsCull`).
         if p.lighting.ao.is_some() && AO_REACH + 2.0 * self.slack < cull.variants.slack() {
             let reach = hits.expand(AO_REACH + self.slack);
-            trees.occlusion = cull.variants.for_region(&Frustum::from_box(&reach), Ball::around(&reach));
+            trees.occlusion = cull.variants.for_box(&reach);
         }
         if p.lighting.shadows.is_some() {
             // Shadow rays start 2e-3 off the (refined) hit points and end at their light.
             let starts = hits.expand(2e-3 + self.slack);
             for (tree, light) in trees.per_light.iter_mut().zip(&p.lighting.lights) {
                 let region = starts.union(&Aabb { min: light.pos, max: light.pos });
-                *tree = cull.variants.for_region(&Frustum::from_box(&region), Ball::around(&region));
+                *tree = cull.variants.for_box(&region);
             }
         }
         Some(trees)
