@@ -20,15 +20,19 @@ pub struct Variant<T: Real> {
     pub single: Option<Eval<f32>>,
     /// Nodes of the pruned tree.
     pub nodes: usize,
+    /// The box outside which the pruned tree is at least the slack it was pruned for.
+    pub reach: Aabb,
 }
 
 impl<T: Real> Variant<T> {
-    /// `tree` compiled for `T` (and f32 for hand-backs when `T` has several lanes).
-    pub fn new(tree: &Sdf) -> Self {
+    /// `tree` compiled for `T` (and f32 for hand-backs when `T` has several lanes), with its
+    /// reach at `slack`.
+    pub fn new(tree: &Sdf, slack: f64) -> Self {
         Variant {
             dist: compile::<T>(tree),
             single: (T::LANES > 1).then(|| compile::<f32>(tree)),
             nodes: tree.node_count(),
+            reach: tree.bounds_at(slack),
         }
     }
 }
@@ -85,7 +89,9 @@ impl<T: Real> Variants<T> {
         if cache.len() >= MAX_VARIANTS {
             return TileTree::Full;
         }
-        let v = cache.entry(dropped).or_insert_with(|| Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped))));
+        let v = cache
+            .entry(dropped)
+            .or_insert_with(|| Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped), self.slack())));
         TileTree::Pruned(v.clone())
     }
     /// The tree to evaluate inside the box `b` (shadow and occlusion rays: the box is both the

@@ -508,6 +508,16 @@ impl<T: Real> V3<T> {
     pub fn max_s(self, s: T) -> Self {
         Self::new(self.x.max(s), self.y.max(s), self.z.max(s))
     }
+    /// Component-wise minimum.
+    #[inline]
+    pub fn min(self, o: Self) -> Self {
+        Self::new(self.x.min(o.x), self.y.min(o.y), self.z.min(o.z))
+    }
+    /// Component-wise maximum.
+    #[inline]
+    pub fn max(self, o: Self) -> Self {
+        Self::new(self.x.max(o.x), self.y.max(o.y), self.z.max(o.z))
+    }
     /// Largest component.
     #[inline]
     pub fn max_elem(self) -> T {

@@ -92,14 +92,25 @@ impl<T: Real> RayBatch<T> {
     pub fn t1_lanes(&self, base: usize) -> T {
         T::read_lanes(&self.t1[base..])
     }
-    /// The box holding the hit points of the first `n` rays, seen from `origin` (empty if none).
+    /// The box holding the hit points of the first `n` rays (a multiple of the lane count), seen
+    /// from `origin` (empty if none): the points as the lane type computes them, packet-wide.
     pub fn hit_box(&self, n: usize, origin: DVec3) -> Aabb {
-        let mut b = Aabb { min: DVec3::INFINITY, max: DVec3::NEG_INFINITY };
-        for r in (0..n).filter(|&r| self.hit[r].into() > 0.5) {
-            let d = DVec3::new(self.dir[0][r].into(), self.dir[1][r].into(), self.dir[2][r].into());
-            let p = origin + d * self.t[r].into();
-            b = Aabb { min: b.min.min(p), max: b.max.max(p) };
+        let o = V3::<T>::splat(origin);
+        let (far, near) = (V3::<T>::splat(DVec3::INFINITY), V3::<T>::splat(DVec3::NEG_INFINITY));
+        let (mut lo, mut hi) = (far, near);
+        for base in (0..n).step_by(T::LANES) {
+            let p = self.packet(base);
+            if T::any(p.hit) {
+                let at = o + p.dir * p.t;
+                lo = V3::select(p.hit, lo.min(at), lo);
+                hi = V3::select(p.hit, hi.max(at), hi);
+            }
         }
-        b
+        let reduce = |v: T, pick: fn(f64, f64) -> f64, none: f64| (0..T::LANES).map(|i| v.lane(i)).fold(none, pick);
+        let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
+        Aabb {
+            min: DVec3::new(reduce(lo.x, f64::min, inf), reduce(lo.y, f64::min, inf), reduce(lo.z, f64::min, inf)),
+            max: DVec3::new(reduce(hi.x, f64::max, ninf), reduce(hi.y, f64::max, ninf), reduce(hi.z, f64::max, ninf)),
+        }
     }
 }

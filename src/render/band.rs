@@ -136,19 +136,44 @@ struct Band<'a, T: Real> {
     slack: f64,
     /// Where a packet is wider than a cone cell: its lanes in the left cell.
     left_cell: T::Mask,
+    /// The frame's pruned variants of the tree (`None`: no culling).
+    variants: Option<&'a Variants<T>>,
 }
 
 impl<T: Real> Band<'_, T> {
-    /// The trees the shadow rays (light by light) and the occlusion samples of the first `rays`
-    /// rays of `b` use; `None` where the scene has neither, nothing is culled or nothing was hit
-    /// (the hit points are only gathered when the effects will use them).
-    fn effect_trees(&self, b: &RayBatch<T>, rays: usize) -> Option<EffectTrees<T>> {
+    /// The box of the hit points of the first `rays` rays of `b`, where culling is on and a
+    /// normal tree or effect trees will use it (`None`: no hit, or nothing uses it).
+    fn hit_box(&self, b: &RayBatch<T>, rays: usize) -> Option<Aabb> {
         let p = self.p;
-        let cull = p.effects_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)?;
-        let hits = b.hit_box(rays, self.origin);
-        if hits.is_empty() {
+        let effects = p.effects_cull.is_some() && p.cull && self.packets.view == View::Color;
+        if self.variants.is_none() || !(effects || self.packets.needs_normals()) {
             return None;
         }
+        Some(b.hit_box(rays, self.origin)).filter(|h| !h.is_empty())
+    }
+
+    /// The tree the normals of a tile's hits are taken with: the tree pruned to the hit points'
+    /// box grown by the frame's slack (it holds every offset point of the normal's stencil, and
+    /// those lie below the slack, so what was dropped never decides their values: the normals
+    /// are the tile tree's, bit for bit, with fewer nodes evaluated). `None`: the tile's own tree.
+    fn normal_tree(&self, hits: Option<&Aabb>) -> Option<TileTree<T>> {
+        let (variants, hits) = (self.variants?, hits?);
+        if !self.packets.needs_normals() {
+            return None;
+        }
+        match variants.for_box(&hits.expand(self.slack)) {
+            tree @ TileTree::Pruned(_) => Some(tree),
+            _ => None,
+        }
+    }
+
+    /// The trees the shadow rays (light by light) and the occlusion samples of the tile whose
+    /// hit points lie in `hits` use; `None` where the scene has neither, nothing is culled or
+    /// nothing was hit.
+    fn effect_trees(&self, hits: Option<&Aabb>) -> Option<EffectTrees<T>> {
+        let p = self.p;
+        let cull = p.effects_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)?;
+        let hits = hits?;
         let mut trees = EffectTrees::full();
         // Hit points lie within the frame's slack of a surface (see `EffectsCull`).
         if p.lighting.ao.is_some() && AO_REACH + 2.0 * self.slack < cull.variants.slack() {
@@ -225,6 +250,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
         slack: ctx.cull.map_or(0.0, |(planes, _)| planes.slack()),
         left_cell: T::mask_from_bits((0..T::LANES).filter(|i| i % pw < cone_cell::<T>().0).fold(0, |a, i| a | 1 << i)),
+        variants: ctx.cull.map(|(_, v)| v),
     };
     let background = band.packets.background_rgba;
     stats.rays += (out.width * out.rows) as u64;
@@ -232,6 +258,15 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     // Rays are clipped to the scene bounds: then a tile evaluates its tree only where its frustum
     // crosses them.
     let clip_box = march_s.bounds.then_some(&p.bounds);
+    // Cones march only through the bounds: every point nearer the eye than the box lies outside
+    // it, every point farther than its farthest corner too, and the rays are clipped to it.
+    let cone_range = match clip_box {
+        Some(b) => {
+            let (near, far) = b.distance_range(origin);
+            (march_s.min_dist.max(near), march_s.max_dist.min(far))
+        }
+        None => (march_s.min_dist, march_s.max_dist),
+    };
     // The tile's rays and outcomes: made once per band, on the first tile that has rays.
     let mut batch: Option<RayBatch<T>> = None;
     // Columns of dead blocks not yet filled: runs of them are filled at once.
@@ -263,7 +298,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         };
         if march_s.cone {
             let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
-            let range = (march_s.min_dist, march_s.max_dist);
+            let range = cone_range;
             let evals = cone_starts(tree.dist, origin, &cones[..n], range, &mut tile.cones);
             stats.sdf_evals += evals as u64 * T::LANES as u64;
         }
@@ -337,11 +372,18 @@ fn march_tile<T: Real>(
     stats.lane_slots += cost.lane_slots;
     stats.node_evals += cost.lane_slots * tree.nodes;
     clock.lap(stats, Phase::March);
-    let effects = band.effect_trees(b, rays);
+    let hits = band.hit_box(b, rays);
+    let normal_tree = band.normal_tree(hits.as_ref());
+    // Both trees are exact at the stencil's points: the smaller one is evaluated.
+    let normal_dist = match &normal_tree {
+        Some(TileTree::Pruned(v)) if (v.nodes as u64) < tree.nodes => &v.dist,
+        _ => tree.dist,
+    };
+    let effects = band.effect_trees(hits.as_ref());
     let ctx = band.packets.with_effects(effects.as_ref());
-    clock.lap(stats, Phase::Shading);
+    clock.lap(stats, Phase::Normals);
     for (k, corner) in tile.packets::<T>(out.rows).enumerate() {
         let m = Marched { rays: b.packet(k * T::LANES), valid: out.inside::<T>(corner) };
-        shade_packet(&ctx, tree.dist, m, corner, out, stats, clock);
+        shade_packet(&ctx, normal_dist, m, corner, out, stats, clock);
     }
 }

@@ -43,6 +43,10 @@ impl<'a, T: Real> PacketCtx<'a, T> {
             effects: None,
         }
     }
+    /// Whether the packets need normals (their materials or the view).
+    pub fn needs_normals(&self) -> bool {
+        self.normals
+    }
     /// The same context shading with `effects` (a tile's shadow and occlusion trees).
     pub fn with_effects<'b>(&self, effects: Option<&'b EffectTrees<T>>) -> PacketCtx<'b, T>
     where
@@ -60,8 +64,8 @@ pub(crate) struct Marched<T: Real> {
     pub valid: u32,
 }
 
-/// The packet `m` whose top-left pixel is `corner`, marched with `dist` (the tile's tree: hits
-/// are refined and normals taken with it; shadows and occlusion leave the tile's frustum and use
+/// The packet `m` whose top-left pixel is `corner`, its normals taken with `dist` (the tile's
+/// tree, or that tree pruned to the tile's hit points; shadows and occlusion leave the tile's frustum and use
 /// the trees of `ctx.effects`, pruned to the boxes they reach).
 #[inline]
 pub(crate) fn shade_packet<T: Real>(
@@ -221,8 +225,12 @@ fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, st
         let start = pos + n * T::splat(2e-3);
         let mut reach = to_light.length();
         if let Some(cull) = p.effects_cull.as_ref().filter(|_| p.cull) {
-            // Past the box where the tree is below the shadow slack nothing darkens the ray.
+            // Past the box where the tree is below the shadow slack nothing darkens the ray; the
+            // tile's tree, pruned to the box the rays cross, is below it in a smaller box still.
             reach = reach.min(cull.reach.exit_lanes(&start, l));
+            if let TileTree::Pruned(v) = tree {
+                reach = reach.min(v.reach.exit_lanes(&start, l));
+            }
         }
         let lit = hit & l.dot(n).ge(T::zero());
         let (v, e) = soft_shadow(f, start, *l, reach, k, lit);

@@ -52,6 +52,13 @@ impl Aabb {
     pub fn half_extents(&self) -> DVec3 {
         (self.max - self.min) * 0.5
     }
+    /// The nearest and the farthest distance from `o` to a point of the box (0 for the nearest
+    /// when `o` is inside; ∞ for the farthest when the box is unbounded).
+    pub fn distance_range(&self, o: DVec3) -> (f64, f64) {
+        let near = (self.min - o).max(o - self.max).max(DVec3::ZERO).length();
+        let far = (o - self.min).abs().max((self.max - o).abs()).length();
+        (near, if far.is_nan() { f64::INFINITY } else { far })
+    }
     /// The box holding this box moved by `rot` then `offset`.
     pub fn transformed(&self, rot: &DMat3, offset: DVec3) -> Aabb {
         if !self.is_finite() {

@@ -1,0 +1,89 @@
+//! Soft shadows skip the samples whose outcome is already known; these tests check that the
+//! visibility is bit for bit the one the plain loop gives (every sample evaluated), on every node
+//! kind, for one lane and for packets, and that the skipping does save evaluations.
+
+mod common;
+
+use common::{Rng, catalogue};
+use octomarch::compile::{Eval, compile};
+use octomarch::sdf::simplify;
+use octomarch::shade::soft_shadow;
+use octomarch::{DVec3, Real, SimdLanes, V3};
+
+/// Inigo Quilez's soft shadow with every sample evaluated, masked per lane: the result
+/// `soft_shadow` must give.
+fn plain_shadow<T: Real>(f: &Eval<T>, p: V3<T>, l: V3<T>, max_t: T, k: f64, active: T::Mask) -> (T, u32) {
+    let k = T::splat(k);
+    let (mut res, mut t, mut active, mut evals) = (T::one(), T::splat(1e-3), active, 0);
+    for _ in 0..64 {
+        if !T::any(active) {
+            break;
+        }
+        let d = f(&(p + l * t));
+        evals += 1;
+        res = T::select(active, res.min(k * d / t), res);
+        t = t + d.clamp(T::splat(1e-3), T::splat(0.5));
+        active = active & res.gt(T::splat(1e-3)) & t.lt(max_t);
+    }
+    (res.clamp(T::zero(), T::one()), evals)
+}
+
+/// Random rays through and around every catalogue shape: start points out to 4 units, lights
+/// up to 12 units away, penumbra hardness from soft to hard.
+fn rays(rng: &mut Rng, n: usize) -> Vec<(DVec3, DVec3, f32, f32)> {
+    (0..n)
+        .map(|_| {
+            let p = rng.point(4.0);
+            let l = rng.point(1.0).normalize_or(DVec3::Y);
+            let max_t = rng.range(0.5, 12.0) as f32;
+            let k = [2.0, 8.0, 16.0, 64.0][(rng.next_u64() % 4) as usize];
+            (p, l, max_t, k)
+        })
+        .collect()
+}
+
+#[test]
+fn skipped_samples_change_no_visibility_in_one_lane() {
+    let mut rng = Rng::new(11);
+    let (mut plain_evals, mut evals) = (0u64, 0u64);
+    for (name, sdf) in catalogue() {
+        let f = compile::<f32>(&simplify(&sdf));
+        for (p, l, max_t, k) in rays(&mut rng, 400) {
+            let start = V3::new(p.x as f32, p.y as f32, p.z as f32);
+            let dir = V3::new(l.x as f32, l.y as f32, l.z as f32);
+            let (want, e0) = plain_shadow(&f, start, dir, max_t, k as f64, true);
+            let (got, e1) = soft_shadow(&f, start, dir, max_t, k as f64, true);
+            assert_eq!(got.to_bits(), want.to_bits(), "{name}: p {p}, l {l}, max_t {max_t}, k {k}: {got} != {want}");
+            assert!(e1 <= e0, "{name}: the skipping evaluated more ({e1} > {e0})");
+            plain_evals += e0 as u64;
+            evals += e1 as u64;
+        }
+    }
+    // Not vacuous: open space is crossed with fewer evaluations.
+    assert!(evals * 10 < plain_evals * 9, "skipping saved too little: {evals} of {plain_evals} evaluations");
+}
+
+#[test]
+fn skipped_samples_change_no_visibility_in_packets() {
+    let mut rng = Rng::new(12);
+    let lanes = SimdLanes::LANES;
+    for (name, sdf) in catalogue() {
+        let tree = simplify(&sdf);
+        let wide = compile::<SimdLanes>(&tree);
+        // One hardness a packet (it is the scene's); rays, ends and masks per lane.
+        for chunk in rays(&mut rng, 8 * lanes).chunks(lanes) {
+            let k = chunk[0].3;
+            let active = SimdLanes::mask_from_bits((0..lanes).filter(|i| i % 7 != 3).fold(0, |a, i| a | 1 << i));
+            let start = V3::<SimdLanes>::from_lanes(|i| chunk[i].0);
+            let dir = V3::<SimdLanes>::from_lanes(|i| chunk[i].1);
+            let max_t = SimdLanes::from_lanes(|i| chunk[i].2 as f64);
+            let (got, e1) = soft_shadow(&wide, start, dir, max_t, k as f64, active);
+            let (want, e0) = plain_shadow(&wide, start, dir, max_t, k as f64, active);
+            assert!(e1 <= e0, "{name}: the skipping evaluated more ({e1} > {e0})");
+            for (i, &(p, l, ..)) in chunk.iter().enumerate() {
+                let (got, want) = (got.lane(i) as f32, want.lane(i) as f32);
+                assert_eq!(got.to_bits(), want.to_bits(), "{name}, lane {i}: p {p}, l {l}, k {k}: {got} != {want}");
+            }
+        }
+    }
+}
