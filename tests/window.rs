@@ -90,6 +90,8 @@ fn headless_window_frame_equals_render() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     assert_eq!(v["frames"], 10);
     assert!(v["fps_median"].as_f64().unwrap() > 0.0);
+    let p5 = v["fps_p5"].as_f64().unwrap();
+    assert!(p5 > 0.0 && p5 <= v["fps_median"].as_f64().unwrap(), "fps_p5 {p5} is not a lower rate than the median");
     assert_eq!(v["screenshot"], "s.png");
     let r = bin()
         .args(["render", "part4", "--size", "640x360", "--time", "1.5", "-o", "r.png"])

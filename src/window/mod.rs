@@ -46,6 +46,9 @@ pub struct WindowReport {
     pub frames: u64,
     /// Median frames per second over rendered frames (wall time between presents).
     pub fps_median: f64,
+    /// The rate the slowest 5 % of frames fall below (one over the 95th percentile of the wall
+    /// time between presents): what the window holds, not just its typical rate.
+    pub fps_p5: f64,
     /// Median render time per frame, ms.
     pub ms_median: f64,
     /// Where the last frame was written.
@@ -370,6 +373,8 @@ fn run_loop(
     }
     report.ms_median = median(&mut render_ms);
     let gap = median(&mut frame_gaps);
+    let slow_gap = percentile(&mut frame_gaps, 0.95);
+    report.fps_p5 = if slow_gap > 0.0 { 1.0 / slow_gap } else { 0.0 };
     report.fps_median = if gap > 0.0 {
         1.0 / gap
     } else if report.ms_median > 0.0 {
@@ -390,11 +395,16 @@ fn present(window: &mut Window, buffer: &[u32], (ww, wh): (usize, usize)) -> Res
 }
 
 fn median(v: &mut [f64]) -> f64 {
+    percentile(v, 0.5)
+}
+
+/// The value a fraction `q` of `v` lies below (0 for none).
+fn percentile(v: &mut [f64], q: f64) -> f64 {
     if v.is_empty() {
         return 0.0;
     }
     v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    v[((v.len() as f64 * q) as usize).min(v.len() - 1)]
 }
 
 /// Keys; returns whether the picture must be redrawn.

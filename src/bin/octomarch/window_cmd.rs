@@ -37,15 +37,15 @@ pub fn run(a: WindowArgs) -> Result<(), Failure> {
     })?;
     if a.json {
         let v = json!({
-            "frames": report.frames, "fps_median": report.fps_median, "ms_median": report.ms_median,
+            "frames": report.frames, "fps_median": report.fps_median, "fps_p5": report.fps_p5, "ms_median": report.ms_median,
             "screenshot": report.screenshot, "reloads": report.reloads, "reload_errors": report.reload_errors,
             "width": width, "height": height, "simd": octomarch::simd_level(),
         });
         println!("{v}");
     }
     eprintln!(
-        "window: {} frames, median {:.1} fps, {:.1} ms per render",
-        report.frames, report.fps_median, report.ms_median
+        "window: {} frames, median {:.1} fps (slowest 5 % below {:.1}), {:.1} ms per render",
+        report.frames, report.fps_median, report.fps_p5, report.ms_median
     );
     Ok(())
 }
