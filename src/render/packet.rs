@@ -65,8 +65,8 @@ pub(crate) struct Marched<T: Real> {
 }
 
 /// The packet `m` whose top-left pixel is `corner`, its normals taken with `dist` (the tile's
-/// tree, or that tree pruned to the tile's hit points; shadows and occlusion leave the tile's frustum and use
-/// the trees of `ctx.effects`, pruned to the boxes they reach).
+/// tree, or that tree pruned to the tile's hit points); shadows and occlusion leave the tile's
+/// frustum and use the trees of `ctx.effects`, pruned to the boxes they reach.
 #[inline]
 pub(crate) fn shade_packet<T: Real>(
     ctx: &PacketCtx<'_, T>,

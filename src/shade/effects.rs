@@ -28,6 +28,8 @@ pub fn soft_shadow<T: Real>(f: &Eval<T>, p: V3<T>, l: V3<T>, max_t: T, k: f64, a
     let mut taken = T::zero();
     let mut active = active;
     let mut evals = 0;
+    // A sample at `t` whose distance is known to be at least `bound` changes nothing.
+    let skippable = |bound: T, t: T, res: T| bound.ge(longest) & (k * bound).ge(res * t * T::splat(1.001));
     while T::any(active) {
         let d = f(&(p + l * t));
         evals += 1;
@@ -38,7 +40,6 @@ pub fn soft_shadow<T: Real>(f: &Eval<T>, p: V3<T>, l: V3<T>, max_t: T, k: f64, a
         active = active & res.gt(T::splat(1e-3)) & t.lt(max_t) & taken.lt(cap);
         // A margin keeps f32 rounding of the samples from ever deciding a skip.
         let mut bound = d - step - T::splat(1e-4) * (one + t);
-        let skippable = |bound: T, t: T, res: T| bound.ge(longest) & (k * bound).ge(res * t * T::splat(1.001));
         let mut skip = active & skippable(bound, t, res);
         while T::any(skip) {
             t = T::select(skip, t + longest, t);
