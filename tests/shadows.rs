@@ -47,12 +47,13 @@ fn skipped_samples_change_no_visibility_in_one_lane() {
     let mut rng = Rng::new(11);
     let (mut plain_evals, mut evals) = (0u64, 0u64);
     for (name, sdf) in catalogue() {
-        let f = compile::<f32>(&simplify(&sdf));
+        let tree = simplify(&sdf);
+        let f = compile::<f32>(&tree);
         for (p, l, max_t, k) in rays(&mut rng, 400) {
             let start = V3::new(p.x as f32, p.y as f32, p.z as f32);
             let dir = V3::new(l.x as f32, l.y as f32, l.z as f32);
             let (want, e0) = plain_shadow(&f, start, dir, max_t, k as f64, true);
-            let (got, e1) = soft_shadow(&f, start, dir, max_t, k as f64, true);
+            let (got, e1) = soft_shadow(&f, start, dir, max_t, k as f64, true, tree.lipschitz() <= 1.0);
             assert_eq!(got.to_bits(), want.to_bits(), "{name}: p {p}, l {l}, max_t {max_t}, k {k}: {got} != {want}");
             assert!(e1 <= e0, "{name}: the skipping evaluated more ({e1} > {e0})");
             plain_evals += e0 as u64;
@@ -77,7 +78,7 @@ fn skipped_samples_change_no_visibility_in_packets() {
             let start = V3::<SimdLanes>::from_lanes(|i| chunk[i].0);
             let dir = V3::<SimdLanes>::from_lanes(|i| chunk[i].1);
             let max_t = SimdLanes::from_lanes(|i| chunk[i].2 as f64);
-            let (got, e1) = soft_shadow(&wide, start, dir, max_t, k as f64, active);
+            let (got, e1) = soft_shadow(&wide, start, dir, max_t, k as f64, active, tree.lipschitz() <= 1.0);
             let (want, e0) = plain_shadow(&wide, start, dir, max_t, k as f64, active);
             assert!(e1 <= e0, "{name}: the skipping evaluated more ({e1} > {e0})");
             for (i, &(p, l, ..)) in chunk.iter().enumerate() {

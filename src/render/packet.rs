@@ -233,7 +233,7 @@ fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, st
             }
         }
         let lit = hit & l.dot(n).ge(T::zero());
-        let (v, e) = soft_shadow(f, start, *l, reach, k, lit);
+        let (v, e) = soft_shadow(f, start, *l, reach, k, lit, p.lipschitz);
         stats.sdf_evals += e as u64 * lanes;
         if let Some(slot) = seen.get_mut(i) {
             *slot = Some(v);

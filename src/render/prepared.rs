@@ -50,6 +50,9 @@ pub struct Prepared<T: Real> {
     pub cull: bool,
     /// Nodes of the compiled tree.
     pub nodes: usize,
+    /// Whether the tree is 1-Lipschitz (see [`Sdf::lipschitz`]): shadow rays then step over
+    /// open-space samples whose outcome that bound already decides.
+    pub lipschitz: bool,
     /// The compiled tree (simplified, camera-relative).
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
@@ -184,6 +187,7 @@ impl<T: Real> Prepared<T> {
             stream: T::LANES > 1 && tree.node_count() >= STREAM_MIN_NODES,
             cull: true,
             nodes: tree.node_count(),
+            lipschitz: tree.lipschitz() <= 1.0,
             effects_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),

@@ -17,9 +17,18 @@ const SHADOW_STEP: f64 = 0.5;
 /// 1-Lipschitz). Where that bound is at least the longest step, and `k·bound/t` is at least
 /// the current result, the sample there could neither lower the result nor step less than the
 /// longest step: the ray steps on as the evaluated sample would have made it, counting it. The
-/// result is the one every sample evaluated gives; only the evaluations are saved.
+/// result is the one every sample evaluated gives; only the evaluations are saved. This needs
+/// the tree to be 1-Lipschitz: `lipschitz` says it is (otherwise every sample is evaluated).
 #[inline]
-pub fn soft_shadow<T: Real>(f: &Eval<T>, p: V3<T>, l: V3<T>, max_t: T, k: f64, active: T::Mask) -> (T, u32) {
+pub fn soft_shadow<T: Real>(
+    f: &Eval<T>,
+    p: V3<T>,
+    l: V3<T>,
+    max_t: T,
+    k: f64,
+    active: T::Mask,
+    lipschitz: bool,
+) -> (T, u32) {
     let k = T::splat(k);
     let (longest, cap) = (T::splat(SHADOW_STEP), T::splat(SHADOW_SAMPLES));
     let (zero, one) = (T::zero(), T::one());
@@ -40,7 +49,7 @@ pub fn soft_shadow<T: Real>(f: &Eval<T>, p: V3<T>, l: V3<T>, max_t: T, k: f64, a
         active = active & res.gt(T::splat(1e-3)) & t.lt(max_t) & taken.lt(cap);
         // A margin keeps f32 rounding of the samples from ever deciding a skip.
         let mut bound = d - step - T::splat(1e-4) * (one + t);
-        let mut skip = active & skippable(bound, t, res);
+        let mut skip = if lipschitz { active & skippable(bound, t, res) } else { T::mask_splat(false) };
         while T::any(skip) {
             t = T::select(skip, t + longest, t);
             taken = taken + T::select(skip, one, zero);
