@@ -51,3 +51,20 @@ fn hard_random_scenes_stay_within_their_bounds() {
 fn fuzz_finding_small_shape_under_twist_and_bend() {
     octomarch::fuzzing::differential::differential_property(&[0x28, 0x6b, 0x0a]);
 }
+
+/// The reference marches on: in this hard scene some reference rays are still marching at the
+/// first cap (20 000 steps); they are marched again with 60 000 and converge there, so no pixel
+/// is left unresolved (before, each of them was reported as unsure).
+#[test]
+fn reference_rays_past_the_first_cap_march_on() {
+    use octomarch::quality::{REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, render_reference};
+    use octomarch::{Outputs, RenderOptions};
+    let data = seed_bytes(1162);
+    let scene = arbitrary_scene(&mut arbitrary::Unstructured::new(&data), Mix::Hard).expect("seed 1162 gives a scene");
+    let frame = render_reference(&scene, &RenderOptions::new(96, 54).with_outputs(Outputs::ALL));
+    let past_first = frame.steps.iter().filter(|&&s| s as u32 >= REFERENCE_FIRST_STEPS).count();
+    let unresolved = frame.steps.iter().filter(|&&s| s as u32 >= REFERENCE_MAX_STEPS).count();
+    assert!(past_first > 0, "no reference ray passed the first cap: the test scene no longer tests marching on");
+    assert_eq!(unresolved, 0, "reference rays left unresolved at the final cap");
+    assert_eq!(frame.stats.exhausted, 0);
+}

@@ -11,4 +11,4 @@ pub use check::{CheckReport, NodeFindings, check};
 pub use metrics::{ErrorReport, compare, error_image};
 pub use pareto::{ParetoPoint, pareto_front, settings_grid, sweep};
 pub use plot::plot_pareto;
-pub use reference::{REFERENCE_MAX_STEPS, reference_settings, render_reference};
+pub use reference::{REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, reference_settings, render_reference};
