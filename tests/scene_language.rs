@@ -148,3 +148,53 @@ fn bad_scripts_give_located_one_line_errors() {
         assert!(!e.contains('\n'), "{src:?}: error is not one line: {e:?}");
     }
 }
+
+#[test]
+fn unions_and_intersections_of_arrays() {
+    let p = dvec3(3.0, 0.0, 0.0);
+    let chained = "sphere(1) | sphere(0.5).translate(3, 0, 0) | box(1, 1, 1).translate(-3, 0, 0)";
+    let arrayed = "union([sphere(1), sphere(0.5).translate(3, 0, 0), box(1, 1, 1).translate(-3, 0, 0)])";
+    close(dist(arrayed, p), dist(chained, p));
+    close(dist("intersect([sphere(2), box(1, 1, 1), cube(1.5)])", p), dist("sphere(2) & box(1, 1, 1) & cube(1.5)", p));
+    // One flat node, whatever the number of shapes: the depth does not grow with the loop.
+    let s = scene("let a = []; for i in 0..2000 { a.push(sphere(0.1).translate(i, 0, 0)); } union(a)");
+    assert!(s.sdf.depth() <= 3, "depth {}", s.sdf.depth());
+    // Smooth blends of arrays reduce pairwise: depth log₂ n.
+    let s = scene("let a = []; for i in 0..1024 { a.push(sphere(0.6).translate(i, 0, 0)); } smooth_union(a, 0.2)");
+    assert!(s.sdf.depth() <= 13, "depth {}", s.sdf.depth());
+    let q = dvec3(0.75, 0.8, 0.0);
+    let two = "[sphere(1), sphere(1).translate(1.5, 0, 0)]";
+    close(
+        dist(&format!("smooth_union({two}, 0.5)"), q),
+        dist("sphere(1).smooth_union(sphere(1).translate(1.5, 0, 0), 0.5)", q),
+    );
+    assert!(dist(&format!("smooth_union({two}, 0.5)"), q) < 0.0 && dist(&format!("union({two})"), q) > 0.0);
+    assert!(dist("smooth_intersect([sphere(1), sphere(1).translate(1.5, 0, 0)], 0.5)", dvec3(0.75, 0.0, 0.0)) < 0.0);
+    // Bad arrays: one located line each.
+    for (src, says) in [
+        ("union([])", "non-empty array"),
+        ("union([sphere(1), 3])", "element 1 of the array is i64"),
+        ("intersect([sphere(1), \"x\"])", "element 1"),
+        ("smooth_union([], 0.1)", "non-empty array"),
+        ("smooth_union([sphere(1), sphere(2)], -1)", "smooth_union"),
+    ] {
+        let e = err(src);
+        assert!(e.contains(says), "{src}: {e}");
+        assert!(!e.contains('\n'), "{src}: more than one line: {e}");
+    }
+}
+
+/// A hundred thousand spheres built in a loop: one union, marched through its bounding-volume
+/// hierarchy (and not pruned per tile: the tree is far past the size where that pays).
+#[test]
+fn a_hundred_thousand_spheres_built_in_a_loop_render() {
+    let src = "let a = [];
+        for i in 0..100000 { a.push(sphere(0.02).translate((i % 400) * 0.05 - 10.0, 0.0, (i / 400) * 0.05 - 6.25)); }
+        scene(union(a)).camera(vec3(0.0, 4.0, 9.0), vec3(0.0, 0.0, 0.0), 45.0)";
+    let s = scene(src);
+    assert_eq!(s.sdf.node_count(), 200_001);
+    let frame = octomarch::render(&s, &octomarch::RenderOptions::new(96, 54));
+    let hits = frame.stats.hits as f64 / (96.0 * 54.0);
+    assert!(hits > 0.2 && hits < 0.9, "hit fraction {hits}");
+    assert_eq!(frame.stats.nan_pixels, 0);
+}

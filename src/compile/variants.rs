@@ -11,6 +11,11 @@ use std::sync::{Arc, RwLock};
 
 /// Most variants kept per tree; past it, tiles that need a new one march the full tree.
 const MAX_VARIANTS: usize = 1024;
+/// Largest tree pruned per tile. Past it a variant costs more to find and compile than it saves
+/// (a union of 100 000 spheres: every tile walking 100 000 children, every variant compiling
+/// 200 000 nodes); such trees are large unions, which their bounding-volume hierarchy already
+/// skips exactly, so tiles march the full tree.
+const MAX_PRUNED_NODES: usize = 16_384;
 
 /// One pruned tree, compiled.
 pub struct Variant<T: Real> {
@@ -77,6 +82,9 @@ impl<T: Real> Variants<T> {
     /// The tree to evaluate inside `f`, compiling it the first time it is needed; `ball`, where
     /// given, holds every point it will be evaluated at (for interval pruning).
     pub fn for_region(&self, f: &Frustum, ball: Option<Ball>) -> TileTree<T> {
+        if self.tree.node_count() > MAX_PRUNED_NODES {
+            return if self.visible(f) { TileTree::Full } else { TileTree::Empty };
+        }
         let Some(dropped) = self.cull.dropped_in(f, ball) else { return TileTree::Empty };
         if dropped == 0 {
             return TileTree::Full;

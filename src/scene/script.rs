@@ -7,7 +7,7 @@ use crate::march::{EpsilonMode, NormalMode, StepCap};
 use crate::sdf::{self, Material, Sdf, SdfError};
 use crate::shade::Light;
 use glam::DVec3;
-use rhai::{Dynamic, Engine, EvalAltResult, ImmutableString, Map, Position, Scope};
+use rhai::{Array, Dynamic, Engine, EvalAltResult, ImmutableString, Map, Position, Scope};
 use std::fmt;
 use std::path::Path;
 
@@ -39,8 +39,8 @@ impl Default for ScriptLimits {
             max_call_levels: 48,
             max_expr_depth: 96,
             max_string: 1 << 16,
-            max_array: 1 << 16,
-            max_nodes: 100_000,
+            max_array: 1 << 18,
+            max_nodes: 250_000,
             max_tree_depth: 1_000,
             max_source: 1 << 20,
         }
@@ -119,6 +119,45 @@ fn mat_arg(d: &Dynamic) -> Rr<Material> {
 
 fn sdf_arg(d: &Dynamic, what: &str) -> Rr<Sdf> {
     d.clone().try_cast::<Sdf>().map_or_else(|| fail(format!("{what}: expected an Sdf, got {}", d.type_name())), Ok)
+}
+
+/// The elements of `parts`, every one an Sdf, at least one.
+fn sdfs(parts: &Array, what: &str) -> Rr<Vec<Sdf>> {
+    if parts.is_empty() {
+        return fail(format!("{what}: expected a non-empty array of Sdf, got an empty array"));
+    }
+    parts
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            d.clone().try_cast::<Sdf>().map_or_else(
+                || fail(format!("{what}: element {i} of the array is {}, expected an Sdf", d.type_name())),
+                Ok,
+            )
+        })
+        .collect()
+}
+
+/// `combine` over the Sdf elements of `parts` (see [`sdfs`]).
+fn all_of(parts: &Array, what: &str, combine: impl Fn(&[Sdf]) -> Option<Sdf>) -> Rr<Sdf> {
+    let v = sdfs(parts, what)?;
+    combine(&v).map_or_else(|| fail(format!("{what}: expected a non-empty array of Sdf")), Ok)
+}
+
+/// Reduces `v` (non-empty) by `op` on neighbours, level by level: a balanced tree.
+fn pairwise(mut v: Vec<Sdf>, op: impl Fn(Sdf, Sdf) -> Result<Sdf, SdfError>) -> Result<Sdf, SdfError> {
+    while v.len() > 1 {
+        let mut next = Vec::with_capacity(v.len().div_ceil(2));
+        let mut it = v.into_iter();
+        while let Some(a) = it.next() {
+            next.push(match it.next() {
+                Some(b) => op(a, b)?,
+                None => a,
+            });
+        }
+        v = next;
+    }
+    Ok(v.pop().expect("pairwise: a non-empty vector"))
 }
 
 /// Builds the engine with the whole vocabulary registered and the limits set.
@@ -200,6 +239,19 @@ fn register_shapes(e: &mut Engine, limits: ScriptLimits) {
     e.register_fn("octahedron", move |s: Dynamic| lift(sdf::octahedron(num(&s, "octahedron")?)));
     e.register_fn("ellipsoid", move |v: Dynamic| lift(sdf::ellipsoid(vec_arg(&v, "ellipsoid", true)?)));
     e.register_fn("cone", move |a: Dynamic, h: Dynamic| lift(sdf::cone(num(&a, "cone")?, num(&h, "cone")?)));
+
+    // Unions and intersections of arrays, for scenes built in loops: one flat node, not a chain
+    // one level deeper per shape. Smooth blends of arrays reduce pairwise (depth log₂ n).
+    e.register_fn("union", move |parts: Array| guard(all_of(&parts, "union", Sdf::union_all)?));
+    e.register_fn("intersect", move |parts: Array| guard(all_of(&parts, "intersect", Sdf::intersect_all)?));
+    e.register_fn("smooth_union", move |parts: Array, k: Dynamic| {
+        let k = num(&k, "smooth_union")?;
+        lift(pairwise(sdfs(&parts, "smooth_union")?, |a, b| a.smooth_union(&b, k)))
+    });
+    e.register_fn("smooth_intersect", move |parts: Array, k: Dynamic| {
+        let k = num(&k, "smooth_intersect")?;
+        lift(pairwise(sdfs(&parts, "smooth_intersect")?, |a, b| a.smooth_intersect(&b, k)))
+    });
 
     // CSG: functions, methods and operators all go through the same three closures.
     for name in ["union", "|"] {
