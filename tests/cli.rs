@@ -231,3 +231,27 @@ fn every_builtin_scene_passes_check() {
         assert_eq!((v["nan"].as_u64(), v["overestimations"].as_u64()), (Some(0), Some(0)), "{name}");
     }
 }
+
+/// Script mistakes a new user makes answer with the fix: the nearest names, the real forms, or
+/// what to wrap; values print as the script writes them. One line, exit 2.
+#[test]
+fn script_mistakes_answer_with_the_fix() {
+    let dir = tempdir("mistakes");
+    for (src, says) in [
+        ("shpere(1.0)", "did you mean `sphere(r)`?"),
+        ("sphere(1.0, 2.0)", "it is written `sphere(r)`"),
+        ("smooth_union(sphere(1.0), sphere(2.0))", "`a.smooth_union(b, k)`"),
+        ("vec3(8.0, 5.0)", "it is written `vec3(x, y, z)`"),
+        ("sphere(1.0).rotatey(1.0)", "`s.rotate_y(angle)`"),
+        ("sphere(1.0).camera(vec3(8, 5, 7), vec3(0, 0, 0), 40.0)", "wrap the shape in `scene(…)` first"),
+        ("scene(sphere(1.0)).light(vec3(0, 1, 0), vec3(-0.5, -0.5, -0.5))", "got vec3(-0.5, -0.5, -0.5)"),
+    ] {
+        std::fs::write(dir.join("bad.rhai"), src).expect("write script");
+        let out = octomarch(&["render", "bad.rhai", "-o", "out.png"], &dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{src}: {err}");
+        assert!(err.contains(says), "{src}: expected {says:?} in {err:?}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{src}: not one line: {err}");
+        assert!(!dir.join("out.png").exists());
+    }
+}

@@ -198,3 +198,30 @@ fn a_hundred_thousand_spheres_built_in_a_loop_render() {
     assert!(hits > 0.2 && hits < 0.9, "hit fraction {hits}");
     assert_eq!(frame.stats.nan_pixels, 0);
 }
+
+/// The language reference lists every word the engine registers, each with all its forms, and
+/// lists nothing the engine lacks; the README links to it.
+#[test]
+fn the_language_reference_matches_the_engine() {
+    use octomarch::scene::{WORDS, registered_words};
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scene-language.md")).expect("reference");
+    // Property getters are registered as `get$x`.
+    let registered: Vec<String> =
+        registered_words().into_iter().map(|n| n.trim_start_matches("get$").to_string()).collect();
+    for name in &registered {
+        assert!(WORDS.iter().any(|w| w.name == name), "`{name}` is registered but not in the vocabulary");
+    }
+    for w in WORDS {
+        assert!(registered.iter().any(|n| n == w.name), "`{}` is in the vocabulary but not registered", w.name);
+        for form in w.forms {
+            let in_table = format!("`{}`", form.replace('|', "\\|"));
+            assert!(
+                doc.contains(&in_table) || doc.contains(&format!("`{form}`")),
+                "docs/scene-language.md lacks {in_table}"
+            );
+        }
+    }
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).expect("README");
+    assert!(readme.contains("docs/scene-language.md"), "the README does not link the language reference");
+}

@@ -3,9 +3,13 @@
 
 mod builtin;
 mod script;
+mod vocabulary;
 
 pub use builtin::{BUILTIN_SCENES, builtin_source};
-pub use script::{SceneScript, ScriptError, ScriptLimits, load_scene, load_script, run_script, scene_source};
+pub use script::{
+    SceneScript, ScriptError, ScriptLimits, load_scene, load_script, registered_words, run_script, scene_source,
+};
+pub use vocabulary::{Receiver, WORDS, Word, suggestion};
 
 use crate::camera::Camera;
 use crate::march::MarchSettings;

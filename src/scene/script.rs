@@ -2,6 +2,7 @@
 //! untrusted scripts safe, and errors that carry `FILE:LINE:COL`.
 
 use super::Scene;
+use super::vocabulary::suggestion;
 use crate::camera::Camera;
 use crate::march::{EpsilonMode, NormalMode, StepCap};
 use crate::sdf::{self, Material, Sdf, SdfError};
@@ -201,8 +202,8 @@ fn register_vectors(e: &mut Engine) {
     e.register_fn("normalize", |a: DVec3| a.normalize_or_zero());
     e.register_fn("dot", |a: DVec3, b: DVec3| a.dot(b));
     e.register_fn("cross", |a: DVec3, b: DVec3| a.cross(b));
-    e.register_fn("to_string", |a: &mut DVec3| format!("vec3({}, {}, {})", a.x, a.y, a.z));
-    e.register_fn("to_debug", |a: &mut DVec3| format!("vec3({}, {}, {})", a.x, a.y, a.z));
+    e.register_fn("to_string", |a: &mut DVec3| show(*a));
+    e.register_fn("to_debug", |a: &mut DVec3| show(*a));
 }
 
 fn register_shapes(e: &mut Engine, limits: ScriptLimits) {
@@ -322,11 +323,16 @@ fn register_shapes(e: &mut Engine, limits: ScriptLimits) {
     });
 }
 
+/// A vector as the script writes it: `vec3(x, y, z)`.
+fn show(v: DVec3) -> String {
+    format!("vec3({}, {}, {})", v.x, v.y, v.z)
+}
+
 fn finite_vec(v: DVec3, what: &str) -> Rr<DVec3> {
     if v.is_finite() && v.abs().max_element() <= sdf::MAX_PARAM {
         Ok(v)
     } else {
-        fail(format!("{what}: expected a finite vector, got {v:?}"))
+        fail(format!("{what}: expected a finite vector, got {}", show(v)))
     }
 }
 
@@ -370,7 +376,7 @@ fn register_scene(e: &mut Engine) {
     e.register_fn("ambient", |mut s: Scene, i: Dynamic| -> Rr<Scene> {
         let v = vec_arg(&i, "ambient", true)?;
         if !(v.is_finite() && v.min_element() >= 0.0) {
-            return fail(format!("ambient: expected non-negative finite intensity, got {v:?}"));
+            return fail(format!("ambient: expected non-negative finite intensity, got {}", show(v)));
         }
         s.lighting.ambient = v;
         Ok(s)
@@ -379,7 +385,7 @@ fn register_scene(e: &mut Engine) {
         let pos = finite_vec(vec_arg(&pos, "light", false)?, "light position")?;
         let intensity = vec_arg(&i, "light", true)?;
         if !(intensity.is_finite() && intensity.min_element() >= 0.0) {
-            return fail(format!("light: expected non-negative finite intensity, got {intensity:?}"));
+            return fail(format!("light: expected non-negative finite intensity, got {}", show(intensity)));
         }
         // The first explicit light replaces the default pair.
         if !s.lights_set {
@@ -395,7 +401,7 @@ fn register_scene(e: &mut Engine) {
     e.register_fn("background", |mut s: Scene, c: Dynamic| -> Rr<Scene> {
         let c = vec_arg(&c, "background", true)?;
         if !(c.is_finite() && c.min_element() >= 0.0) {
-            return fail(format!("background: expected a non-negative colour, got {c:?}"));
+            return fail(format!("background: expected a non-negative colour, got {}", show(c)));
         }
         s.background = c;
         Ok(s)
@@ -553,6 +559,20 @@ impl SceneScript {
     }
 }
 
+/// The names of the functions and methods the scene language registers (operators excluded),
+/// sorted, each once.
+pub fn registered_words() -> Vec<String> {
+    let mut names: Vec<String> = engine(ScriptLimits::default())
+        .gen_fn_signatures(false)
+        .iter()
+        .filter_map(|sig| sig.split('(').next().map(str::trim).map(str::to_string))
+        .filter(|n| n.chars().next().is_some_and(|c| c.is_alphabetic()))
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
 /// Runs `source` (named `file` in messages) at time `t` and returns its scene.
 pub fn run_script(source: &str, file: &str, t: f64, limits: ScriptLimits) -> Result<Scene, ScriptError> {
     SceneScript::parse(source, file, limits)?.eval(t)
@@ -576,6 +596,14 @@ fn describe(mut e: EvalAltResult) -> (Position, String) {
             }
             EvalAltResult::ErrorStackOverflow(pos) => {
                 return (pos, "function calls nested too deeply (endless recursion?)".to_string());
+            }
+            EvalAltResult::ErrorFunctionNotFound(ref sig, pos) => {
+                // "NAME (TYPE, TYPE)": the engine's words; the fix comes from the vocabulary.
+                let (name, types) = sig.split_once(" (").unwrap_or((sig.as_str(), ")"));
+                let types: Vec<&str> =
+                    types.trim_end_matches(')').split(',').map(str::trim).filter(|t| !t.is_empty()).collect();
+                let shown = types.iter().map(|t| t.rsplit("::").next().unwrap_or(t)).collect::<Vec<_>>();
+                return (pos, format!("no function {name}({}): {}", shown.join(", "), suggestion(name, &shown)));
             }
             EvalAltResult::ErrorTooManyOperations(pos) => {
                 return (pos, "script exceeded its operation limit (an endless loop?)".to_string());
