@@ -255,3 +255,24 @@ fn script_mistakes_answer_with_the_fix() {
         assert!(!dir.join("out.png").exists());
     }
 }
+
+/// What a script may do but probably did not mean warns on stderr and renders anyway.
+#[test]
+fn narrow_fields_of_view_and_colours_above_one_warn() {
+    let dir = tempdir("warnings");
+    let src = "scene(sphere(1.0).material(phong(0.2, vec3(255, 0, 0), 0.4, 16.0)))
+        .camera(vec3(8, 5, 7), vec3(0, 0, 0), 0.8).background(2.0)";
+    std::fs::write(dir.join("odd.rhai"), src).expect("write script");
+    let out = octomarch(&["render", "odd.rhai", "-o", "odd.png", "--size", "32x18"], &dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(dir.join("odd.png").exists());
+    for says in
+        ["fov_y 0.8° is below 5°", "phong: kd: vec3(255, 0, 0) has a component above 1", "background: vec3(2, 2, 2)"]
+    {
+        assert!(err.lines().any(|l| l.starts_with("warning: odd.rhai: ") && l.contains(says)), "{says:?} not in {err}");
+    }
+    // A script without such values warns about nothing.
+    let out = octomarch(&["render", "part6", "-o", "p6.png", "--size", "32x18"], &dir);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"), "part6 warned");
+}

@@ -34,6 +34,9 @@ pub struct Scene {
     pub default_material: Material,
     /// Whether a script replaced the default lights (its first `.light` does).
     pub(crate) lights_set: bool,
+    /// What the script did that is allowed but probably not meant (a field of view below 5°, a
+    /// colour component above 1), one line each, for the caller to show.
+    pub warnings: Vec<String>,
 }
 
 impl Scene {
@@ -57,6 +60,7 @@ impl Scene {
             march: MarchSettings::default(),
             default_material: Material::default(),
             lights_set: false,
+            warnings: Vec::new(),
         }
     }
 }

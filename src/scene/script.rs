@@ -9,8 +9,10 @@ use crate::sdf::{self, Material, Sdf, SdfError};
 use crate::shade::Light;
 use glam::DVec3;
 use rhai::{Array, Dynamic, Engine, EvalAltResult, ImmutableString, Map, Position, Scope};
+use std::cell::RefCell;
 use std::fmt;
 use std::path::Path;
+use std::rc::Rc;
 
 /// Caps on what a script may do.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -161,8 +163,24 @@ fn pairwise(mut v: Vec<Sdf>, op: impl Fn(Sdf, Sdf) -> Result<Sdf, SdfError>) -> 
     Ok(v.pop().expect("pairwise: a non-empty vector"))
 }
 
-/// Builds the engine with the whole vocabulary registered and the limits set.
-fn engine(limits: ScriptLimits) -> Engine {
+/// Where registered functions leave their warnings during one evaluation.
+type Warnings = Rc<RefCell<Vec<String>>>;
+
+/// Warns (once per evaluation) where a colour has a component above 1: colours are 0–1.
+fn check_colour(w: &Warnings, what: &str, c: DVec3) {
+    if c.max_element() > 1.0 {
+        let msg = format!("{what}: {} has a component above 1 (colours are 0–1; 255 is not white)", show(c));
+        let mut w = w.borrow_mut();
+        if !w.contains(&msg) {
+            w.push(msg);
+        }
+    }
+}
+
+/// Builds the engine with the whole vocabulary registered and the limits set, and the sink its
+/// functions leave warnings in.
+fn engine(limits: ScriptLimits) -> (Engine, Warnings) {
+    let warnings = Warnings::default();
     let mut e = Engine::new();
     e.set_max_operations(limits.max_operations);
     e.set_max_call_levels(limits.max_call_levels);
@@ -179,9 +197,9 @@ fn engine(limits: ScriptLimits) -> Engine {
     e.register_type_with_name::<Scene>("Scene");
     e.register_type_with_name::<Material>("Material");
     register_vectors(&mut e);
-    register_shapes(&mut e, limits);
-    register_scene(&mut e);
-    e
+    register_shapes(&mut e, limits, &warnings);
+    register_scene(&mut e, &warnings);
+    (e, warnings)
 }
 
 fn register_vectors(e: &mut Engine) {
@@ -206,7 +224,7 @@ fn register_vectors(e: &mut Engine) {
     e.register_fn("to_debug", |a: &mut DVec3| show(*a));
 }
 
-fn register_shapes(e: &mut Engine, limits: ScriptLimits) {
+fn register_shapes(e: &mut Engine, limits: ScriptLimits, warnings: &Warnings) {
     let guard = move |s: Sdf| -> Rr<Sdf> {
         if s.node_count() > limits.max_nodes {
             return fail(format!("scene too large: more than {} SDF nodes", limits.max_nodes));
@@ -306,17 +324,19 @@ fn register_shapes(e: &mut Engine, limits: ScriptLimits) {
     e.register_fn("material", move |a: Sdf, m: Dynamic| guard(a.material(mat_arg(&m)?)));
 
     // Materials.
-    e.register_fn("unlit", |c: Dynamic| -> Rr<Material> {
-        Material::unlit(vec_arg(&c, "unlit", true)?).or_else(sdf_err)
+    let w = warnings.clone();
+    e.register_fn("unlit", move |c: Dynamic| -> Rr<Material> {
+        let c = vec_arg(&c, "unlit", true)?;
+        check_colour(&w, "unlit", c);
+        Material::unlit(c).or_else(sdf_err)
     });
-    e.register_fn("phong", |ka: Dynamic, kd: Dynamic, ks: Dynamic, sh: Dynamic| -> Rr<Material> {
-        Material::phong(
-            vec_arg(&ka, "phong", true)?,
-            vec_arg(&kd, "phong", true)?,
-            vec_arg(&ks, "phong", true)?,
-            num(&sh, "phong")?,
-        )
-        .or_else(sdf_err)
+    let w = warnings.clone();
+    e.register_fn("phong", move |ka: Dynamic, kd: Dynamic, ks: Dynamic, sh: Dynamic| -> Rr<Material> {
+        let (ka, kd, ks) = (vec_arg(&ka, "phong", true)?, vec_arg(&kd, "phong", true)?, vec_arg(&ks, "phong", true)?);
+        for (name, c) in [("phong: ka", ka), ("phong: kd", kd), ("phong: ks", ks)] {
+            check_colour(&w, name, c);
+        }
+        Material::phong(ka, kd, ks, num(&sh, "phong")?).or_else(sdf_err)
     });
     e.register_fn("normal_phong", |ks: Dynamic, sh: Dynamic| -> Rr<Material> {
         Material::normal_phong(vec_arg(&ks, "normal_phong", true)?, num(&sh, "normal_phong")?).or_else(sdf_err)
@@ -344,7 +364,7 @@ fn non_negative(v: f64, what: &str) -> Rr<f64> {
     }
 }
 
-fn register_scene(e: &mut Engine) {
+fn register_scene(e: &mut Engine, warnings: &Warnings) {
     e.register_fn("scene", |s: Dynamic| -> Rr<Scene> { Ok(Scene::new(sdf_arg(&s, "scene")?)) });
     fn camera(mut s: Scene, eye: DVec3, target: DVec3, up: DVec3, fov: f64) -> Rr<Scene> {
         let (eye, target, up) =
@@ -361,16 +381,29 @@ fn register_scene(e: &mut Engine) {
         s.camera = Camera { eye, target, up, fov_y: fov };
         Ok(s)
     }
-    e.register_fn("camera", |s: Scene, eye: Dynamic, target: Dynamic, fov: Dynamic| {
-        camera(s, vec_arg(&eye, "camera", false)?, vec_arg(&target, "camera", false)?, DVec3::Y, num(&fov, "camera")?)
+    let narrow = |w: &Warnings, fov: f64| {
+        if fov < 5.0 {
+            w.borrow_mut().push(format!(
+                "camera: fov_y {fov}° is below 5° (it is in degrees; {fov} radians would be {:.1}°)",
+                fov.to_degrees()
+            ));
+        }
+        fov
+    };
+    let w = warnings.clone();
+    e.register_fn("camera", move |s: Scene, eye: Dynamic, target: Dynamic, fov: Dynamic| {
+        let fov = narrow(&w, num(&fov, "camera")?);
+        camera(s, vec_arg(&eye, "camera", false)?, vec_arg(&target, "camera", false)?, DVec3::Y, fov)
     });
-    e.register_fn("camera", |s: Scene, eye: Dynamic, target: Dynamic, up: Dynamic, fov: Dynamic| {
+    let w = warnings.clone();
+    e.register_fn("camera", move |s: Scene, eye: Dynamic, target: Dynamic, up: Dynamic, fov: Dynamic| {
+        let fov = narrow(&w, num(&fov, "camera")?);
         camera(
             s,
             vec_arg(&eye, "camera", false)?,
             vec_arg(&target, "camera", false)?,
             vec_arg(&up, "camera", false)?,
-            num(&fov, "camera")?,
+            fov,
         )
     });
     e.register_fn("ambient", |mut s: Scene, i: Dynamic| -> Rr<Scene> {
@@ -398,8 +431,10 @@ fn register_scene(e: &mut Engine) {
         s.lighting.lights.push(Light { pos, intensity });
         Ok(s)
     });
-    e.register_fn("background", |mut s: Scene, c: Dynamic| -> Rr<Scene> {
+    let w = warnings.clone();
+    e.register_fn("background", move |mut s: Scene, c: Dynamic| -> Rr<Scene> {
         let c = vec_arg(&c, "background", true)?;
+        check_colour(&w, "background", c);
         if !(c.is_finite() && c.min_element() >= 0.0) {
             return fail(format!("background: expected a non-negative colour, got {}", show(c)));
         }
@@ -496,6 +531,7 @@ fn apply_march(s: &mut Scene, m: &Map) -> Rr<()> {
 /// A parsed scene script, ready to be evaluated at any time `t` without parsing again.
 pub struct SceneScript {
     engine: Engine,
+    warnings: Warnings,
     ast: rhai::AST,
     file: String,
 }
@@ -512,12 +548,12 @@ impl SceneScript {
         if source.len() > limits.max_source {
             return Err(err(None, None, format!("script larger than {} bytes", limits.max_source)));
         }
-        let engine = engine(limits);
+        let (engine, warnings) = engine(limits);
         let ast = engine.compile(source).map_err(|e| {
             let pos = e.1;
             err(pos.line(), pos.position(), e.0.to_string())
         })?;
-        Ok(SceneScript { engine, ast, file: file.to_string() })
+        Ok(SceneScript { engine, warnings, ast, file: file.to_string() })
     }
 
     /// Runs the script with `t` set and returns its scene.
@@ -535,16 +571,19 @@ impl SceneScript {
         scope.push_constant("t", t);
         scope.push_constant("PI", std::f64::consts::PI);
         scope.push_constant("ARTICLE_FOV", crate::camera::article_fov_y());
+        self.warnings.borrow_mut().clear();
         let value: Dynamic = self.engine.eval_ast_with_scope(&mut scope, &self.ast).map_err(|e| {
             let (pos, msg) = describe(*e);
             err(pos.line(), pos.position(), msg)
         })?;
         let type_name = value.type_name().to_string();
-        if let Some(s) = value.clone().try_cast::<Scene>() {
+        let scene = match value.clone().try_cast::<Scene>() {
+            Some(s) => Some(s),
+            None => value.try_cast::<Sdf>().map(Scene::new),
+        };
+        if let Some(mut s) = scene {
+            s.warnings = self.warnings.borrow_mut().drain(..).collect();
             return Ok(s);
-        }
-        if let Some(s) = value.try_cast::<Sdf>() {
-            return Ok(Scene::new(s));
         }
         Err(err(None, None, format!("the script must end with a Scene or an Sdf, but its value is {type_name}")))
     }
@@ -563,6 +602,7 @@ impl SceneScript {
 /// sorted, each once.
 pub fn registered_words() -> Vec<String> {
     let mut names: Vec<String> = engine(ScriptLimits::default())
+        .0
         .gen_fn_signatures(false)
         .iter()
         .filter_map(|sig| sig.split('(').next().map(str::trim).map(str::to_string))

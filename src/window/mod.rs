@@ -212,6 +212,9 @@ fn run_loop(
     let gone = || WindowError::Io("the render thread stopped".to_string());
     let mut source = Source::open(&cfg.scene)?;
     let mut scene = source.script.eval(cfg.time)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {}: {w}", cfg.scene);
+    }
     let mut animated = source.script.is_animated(cfg.time);
     let (mut ww, mut wh) = (cfg.width as usize, cfg.height as usize);
     let opts = WindowOptions { resize: true, ..WindowOptions::default() };
@@ -268,6 +271,9 @@ fn run_loop(
         if let Some(result) = source.poll() {
             match result.and_then(|()| source.script.eval(v.t)) {
                 Ok(s) => {
+                    for w in &s.warnings {
+                        eprintln!("warning: {}: {w}", cfg.scene);
+                    }
                     scene = s;
                     animated = source.script.is_animated(v.t);
                     v.error = None;

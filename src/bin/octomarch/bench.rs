@@ -4,8 +4,9 @@
 
 use crate::Failure;
 use crate::args::{BenchArgs, check_time, parse_size, pool};
+use crate::load_scene;
 use octomarch::render::Prepared;
-use octomarch::{Frame, Phase, RenderOptions, SimdLanes, Stats, load_scene};
+use octomarch::{Frame, Phase, RenderOptions, SimdLanes, Stats};
 use serde_json::{Value, json};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;

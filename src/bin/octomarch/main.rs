@@ -36,6 +36,15 @@ impl From<octomarch::ScriptError> for Failure {
     }
 }
 
+/// Loads a scene at time `t` and shows its warnings on stderr (they never stop the command).
+pub(crate) fn load_scene(name: &str, t: f64) -> Result<octomarch::Scene, octomarch::ScriptError> {
+    let scene = octomarch::load_scene(name, t)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {name}: {w}");
+    }
+    Ok(scene)
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,

@@ -2,10 +2,11 @@
 
 use crate::Failure;
 use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool};
+use crate::load_scene;
 use crate::render_cmd::write_png;
 use octomarch::march::MarchSettings;
 use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, sweep};
-use octomarch::{Outputs, RenderOptions, load_scene, render};
+use octomarch::{Outputs, RenderOptions, render};
 use serde_json::json;
 use std::io::Write;
 use std::time::Instant;

@@ -2,7 +2,8 @@
 
 use crate::Failure;
 use crate::args::{RenderArgs, SceneArgs, check_time, parse_size, pool};
-use octomarch::{Backend, Frame, Outputs, RenderOptions, View, load_scene};
+use crate::load_scene;
+use octomarch::{Backend, Frame, Outputs, RenderOptions, View};
 use serde_json::json;
 use std::path::Path;
 
