@@ -276,3 +276,30 @@ fn narrow_fields_of_view_and_colours_above_one_warn() {
     let out = octomarch(&["render", "part6", "-o", "p6.png", "--size", "32x18"], &dir);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"), "part6 warned");
 }
+
+/// The depth view spans the frame's own hits (stated in the JSON): the nearest hit white, the
+/// farthest a dark grey, whatever `max_dist` is.
+#[test]
+fn depth_view_spans_the_frames_own_depths() {
+    let d = tempdir("depth_view");
+    let out = octomarch(
+        &["render", "part6", "--time", "3.44", "--size", "160x90", "--view", "depth", "-o", "d.png", "--json"],
+        &d,
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let range = json(&out)["depth_range"]
+        .as_array()
+        .expect("depth_range")
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect::<Vec<_>>();
+    assert!(range.len() == 2 && 0.0 < range[0] && range[0] < range[1], "{range:?}");
+    let img = image::open(d.join("d.png")).unwrap().to_rgb8();
+    let greys: Vec<u8> = img.pixels().map(|p| p[0]).filter(|&g| g > 0).collect();
+    assert_eq!(greys.iter().max(), Some(&255), "the nearest hit is not white");
+    let darkest = *greys.iter().min().unwrap();
+    assert!((20..=32).contains(&darkest), "the farthest hit is grey {darkest}, not about 10 %");
+    // A colour render states the range only where it kept depth: not here.
+    let out = octomarch(&["render", "part6", "--size", "32x18", "-o", "c.png", "--json"], &d);
+    assert!(json(&out)["depth_range"].is_null());
+}

@@ -176,3 +176,38 @@ fn the_deepest_scripted_tree_renders() {
     assert!(simd.stats.hits > 100, "the chain is in view: {} hits", simd.stats.hits);
     assert!(hit_mismatch(&simd, &scalar) <= 0.001);
 }
+
+/// Fog: rays that miss show the fog's colour, far surfaces come nearer to it than near ones, and
+/// the scalar and f64 renderers fog the same way.
+#[test]
+fn fog_fades_far_surfaces_into_its_colour() {
+    let src = "scene(plane(vec3(0, 1, 0), 0.0).material(phong(0.2, vec3(0.6, 0.6, 0.55), 0.2, 8.0)))
+        .camera(vec3(0, 1.2, 4), vec3(0, 0.4, 0), 50.0).light(vec3(3, 5, 4), 0.8)
+        .march(#{ max_dist: 40.0 })";
+    let fogged = format!("{src}.fog(vec3(0.7, 0.75, 0.8), 0.15)");
+    let s = octomarch::run_script(&fogged, "fog.rhai", 0.0, Default::default()).expect("fog script");
+    assert!(s.lighting.fog.is_some());
+    let opts = RenderOptions::new(96, 54).with_outputs(Outputs::ALL);
+    let (with, without) = (render(&s, &opts), {
+        let plain = octomarch::run_script(src, "plain.rhai", 0.0, Default::default()).expect("script");
+        render(&plain, &opts)
+    });
+    let fog = [179u8, 191, 204];
+    let px = |f: &Frame, x: usize, y: usize| {
+        let i = 4 * (y * 96 + x);
+        [f.rgba[i], f.rgba[i + 1], f.rgba[i + 2]]
+    };
+    assert_eq!(px(&with, 48, 0), fog, "a miss shows the fog colour");
+    let off = |c: [u8; 3]| c.iter().zip(fog).map(|(&a, b)| (a as i32 - b as i32).abs()).sum::<i32>();
+    // Rows just below the horizon are far, the bottom row near.
+    let (far, near) = ((0..54).find(|&y| with.is_hit(y * 96 + 48)).expect("the floor is seen"), 53);
+    assert!(off(px(&with, 48, far)) < off(px(&with, 48, near)), "the far floor is not nearer the fog colour");
+    assert!(off(px(&with, 48, near)) < off(px(&without, 48, near)), "fog left the near floor unchanged");
+    // The reference applies the same fog.
+    let reference = octomarch::quality::render_reference(&s, &opts);
+    assert!(psnr(&with.rgba, &reference.rgba) > 45.0);
+    // Density 0 is no fog; a negative one is an error.
+    let none = octomarch::run_script(&format!("{src}.fog(0.5, 0)"), "f.rhai", 0.0, Default::default()).expect("script");
+    assert!(none.lighting.fog.is_none());
+    assert!(octomarch::run_script(&format!("{src}.fog(0.5, -1)"), "f.rhai", 0.0, Default::default()).is_err());
+}

@@ -105,6 +105,9 @@ pub struct Stats {
     /// Time spent in each [`Phase`] summed over threads, milliseconds (only with
     /// [`RenderOptions::phases`](super::RenderOptions::phases)).
     pub phase_ms: [f64; 6],
+    /// Nearest and farthest hit in the frame (the depth view's grey ramp spans it); `None`
+    /// without hits or when the frame kept no depth.
+    pub depth_range: Option<(f32, f32)>,
     /// Wall time of the render, milliseconds.
     pub ms: f64,
 }
@@ -121,6 +124,10 @@ impl Stats {
         self.exhausted += o.exhausted;
         self.node_evals += o.node_evals;
         self.culled += o.culled;
+        self.depth_range = match (self.depth_range, o.depth_range) {
+            (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.max(b.1))),
+            (a, b) => a.or(b),
+        };
         for (a, b) in self.phase_ms.iter_mut().zip(o.phase_ms) {
             *a += b;
         }

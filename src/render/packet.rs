@@ -31,14 +31,17 @@ pub(crate) struct PacketCtx<'a, T: Real> {
 impl<'a, T: Real> PacketCtx<'a, T> {
     /// The shared state of the packets of `p` seen from `origin`.
     pub fn new(p: &'a Prepared<T>, origin: V3<T>, params: &'a MarchParams<T>, view: View) -> Self {
-        let [r, g, b] = p.scene.background.to_array().map(to_byte);
+        // With fog, rays that miss show the fog's colour (the colour far surfaces fade into).
+        let fog = p.lighting.fog.filter(|_| view == View::Color);
+        let background = fog.map_or(p.scene.background, |f| f.colour);
+        let [r, g, b] = background.to_array().map(to_byte);
         PacketCtx {
             p,
             params,
             view,
             origin,
             normals: (p.needs_normals && view == View::Color) || view == View::Normals,
-            background: V3::splat(p.scene.background),
+            background: V3::splat(background),
             background_rgba: u32::from_le_bytes([r, g, b, 255]),
             effects: None,
         }
@@ -99,7 +102,13 @@ pub(crate) fn shade_packet<T: Real>(
             clock.lap(stats, Phase::Normals);
         }
         shown = match view {
-            View::Color => V3::select(hit, shade(ctx, pos, nrm, hit, stats), shown),
+            View::Color => {
+                let c = V3::select(hit, shade(ctx, pos, nrm, hit, stats), shown);
+                match p.lighting.fog {
+                    Some(fog) => fog.apply(c, t, hit),
+                    None => c,
+                }
+            }
             View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, shown),
             View::Depth => {
                 let g = T::one() - t * T::splat(1.0 / march_s.max_dist);

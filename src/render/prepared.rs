@@ -2,7 +2,7 @@
 
 use super::band::{BandCtx, BandOut, render_band};
 use super::cull::FramePlanes;
-use super::{Frame, RenderOptions, Stats};
+use super::{Frame, Outputs, RenderOptions, Stats, View};
 use crate::compile::{Eval, MaterialEval, MaterialTable, Variants, compile, compile_materials};
 use crate::lanes::Real;
 use crate::march::{MarchParams, StepCap};
@@ -253,7 +253,9 @@ impl<T: Real> Prepared<T> {
 
     fn render_frame(&self, opts: &RenderOptions, frame: &mut Frame) {
         let (w, h) = (opts.width as usize, opts.height as usize);
-        frame.resize(opts.width, opts.height, opts.outputs);
+        // The depth view's ramp spans the frame's own hits, known once every pixel is marched.
+        let outputs = if opts.view == View::Depth { Outputs { depth: true, ..opts.outputs } } else { opts.outputs };
+        frame.resize(opts.width, opts.height, outputs);
         let rays = self.scene.camera.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
@@ -291,6 +293,10 @@ impl<T: Real> Prepared<T> {
                 a
             });
         frame.stats = stats;
+        frame.stats.depth_range = depth_range(&frame.depth);
+        if opts.view == View::Depth {
+            grey_by_depth(frame);
+        }
     }
 
     /// Pruned tree variants compiled so far (for statistics).
@@ -308,4 +314,24 @@ fn optional_bands<E: Send>(
 ) -> impl IndexedParallelIterator<Item = Option<&mut [E]>> {
     let present = if buf.is_empty() { 0 } else { bands };
     buf.par_chunks_mut(chunk.max(1)).map(Some).chain((present..bands).into_par_iter().map(|_| None))
+}
+
+/// The nearest and farthest finite depth in `depth` (`None` if there is none).
+fn depth_range(depth: &[f32]) -> Option<(f32, f32)> {
+    let finite = depth.iter().copied().filter(|d| d.is_finite());
+    finite.fold(None, |r, d| Some(r.map_or((d, d), |(lo, hi): (f32, f32)| (lo.min(d), hi.max(d)))))
+}
+
+/// Greys the hits of `frame` by depth over the frame's own range: the nearest white, the
+/// farthest 10 % grey (so it stays apart from a black background); misses keep the background.
+fn grey_by_depth(frame: &mut Frame) {
+    let Some((lo, hi)) = frame.stats.depth_range else { return };
+    let span = (hi - lo).max(f32::MIN_POSITIVE);
+    for (px, &d) in frame.rgba.chunks_exact_mut(4).zip(&frame.depth) {
+        if d.is_finite() {
+            let g = 1.0 - 0.9 * ((d - lo) / span).clamp(0.0, 1.0);
+            let byte = (g * 255.0 + 0.5) as u8;
+            px[..3].copy_from_slice(&[byte; 3]);
+        }
+    }
 }

@@ -55,7 +55,13 @@ impl Scene {
         Scene {
             sdf,
             camera: Camera::look_at(eye, target, fov),
-            lighting: Lighting { ambient: DVec3::splat(0.5), lights: article_lights(0.0), shadows: None, ao: None },
+            lighting: Lighting {
+                ambient: DVec3::splat(0.5),
+                lights: article_lights(0.0),
+                shadows: None,
+                ao: None,
+                fog: None,
+            },
             background: DVec3::ZERO,
             march: MarchSettings::default(),
             default_material: Material::default(),

@@ -6,7 +6,7 @@ use super::vocabulary::suggestion;
 use crate::camera::Camera;
 use crate::march::{EpsilonMode, NormalMode, StepCap};
 use crate::sdf::{self, Material, Sdf, SdfError};
-use crate::shade::Light;
+use crate::shade::{Fog, Light};
 use glam::DVec3;
 use rhai::{Array, Dynamic, Engine, EvalAltResult, ImmutableString, Map, Position, Scope};
 use std::cell::RefCell;
@@ -439,6 +439,17 @@ fn register_scene(e: &mut Engine, warnings: &Warnings) {
             return fail(format!("background: expected a non-negative colour, got {}", show(c)));
         }
         s.background = c;
+        Ok(s)
+    });
+    let w = warnings.clone();
+    e.register_fn("fog", move |mut s: Scene, c: Dynamic, d: Dynamic| -> Rr<Scene> {
+        let c = vec_arg(&c, "fog", true)?;
+        if !(c.is_finite() && c.min_element() >= 0.0) {
+            return fail(format!("fog: expected a non-negative colour, got {}", show(c)));
+        }
+        check_colour(&w, "fog", c);
+        let density = non_negative(num(&d, "fog")?, "fog: density")?;
+        s.lighting.fog = (density > 0.0).then_some(Fog { colour: c, density });
         Ok(s)
     });
     e.register_fn("shadows", |mut s: Scene, k: Dynamic| -> Rr<Scene> {

@@ -85,6 +85,7 @@ pub const WORDS: &[Word] = &[
     w("ambient", Scene, &["scene.ambient(intensity)"]),
     w("light", Scene, &["scene.light(position, intensity)"]),
     w("background", Scene, &["scene.background(colour)"]),
+    w("fog", Scene, &["scene.fog(colour, density)"]),
     w("shadows", Scene, &["scene.shadows(k)"]),
     w("ao", Scene, &["scene.ao(strength)"]),
     w("march", Scene, &["scene.march(#{ settings })"]),

@@ -24,6 +24,8 @@ pub struct Lighting {
     pub shadows: Option<f64>,
     /// Ambient-occlusion strength (None: none).
     pub ao: Option<f64>,
+    /// Distance fog (None: none).
+    pub fog: Option<super::Fog>,
 }
 
 /// Colour of `material` at hit points `p` with normals `n`, seen from `eye`. `shadow(i)` gives the

@@ -90,6 +90,7 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
             "steps": s.steps, "steps_per_ray": s.steps_per_ray(), "sdf_evals": s.sdf_evals,
             "lane_utilization": s.lane_utilization(), "nan_pixels": s.nan_pixels, "exhausted": s.exhausted,
             "output": a.output, "simd": octomarch::simd_level(),
+            "depth_range": s.depth_range.map(|(near, far)| [near, far]),
         });
         println!("{v}");
     }
