@@ -29,6 +29,8 @@ pub enum Command {
     Pareto(ParetoArgs),
     /// Sampling checks on every node: NaN, Lipschitz ratio, overestimation.
     Check(CheckArgs),
+    /// Render a frame range into DIR/frame_NNNNN.png, in shards for a cluster, resuming.
+    Animate(AnimateArgs),
     /// List the built-in scenes.
     Scenes,
 }
@@ -64,6 +66,32 @@ pub struct RenderArgs {
     #[arg(long, default_value = "color")]
     pub view: String,
     /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct AnimateArgs {
+    /// A `.rhai` file or a built-in scene name (see `octomarch scenes`).
+    #[arg(default_value = "part6")]
+    pub scene: String,
+    /// Frames A..B (B not included); frame i is the scene at t = i / fps.
+    #[arg(long, default_value = "0..60", allow_hyphen_values = true)]
+    pub frames: String,
+    /// Frames per second of scene time.
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    pub fps: f64,
+    /// Directory the frames go to (created if missing).
+    #[arg(short, long)]
+    pub output: String,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "640x360", allow_hyphen_values = true)]
+    pub size: String,
+    /// This process's part: K/N (every N-th frame from the K-th), slurm (from
+    /// SLURM_ARRAY_TASK_ID, _MIN and _COUNT) or k8s/N (from JOB_COMPLETION_INDEX).
+    #[arg(long, default_value = "0/1", allow_hyphen_values = true)]
+    pub shard: String,
+    /// Print one JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
 }

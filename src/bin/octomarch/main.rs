@@ -1,6 +1,7 @@
 //! The `octomarch` command line. Exit codes: 0 success, 1 failure while running,
 //! 2 bad input or usage. `--json` prints one JSON object on stdout; human text goes to stderr.
 
+mod animate;
 mod args;
 mod bench;
 mod quality_cmd;
@@ -12,6 +13,7 @@ use clap::Parser;
 use std::process::ExitCode;
 
 /// A failure with its exit code: 2 for bad input, 1 for failures while running.
+#[derive(Debug)]
 pub struct Failure {
     /// Exit code.
     pub code: u8,
@@ -67,6 +69,7 @@ fn main() -> ExitCode {
         Some(Command::Window(a)) => window_cmd::run(a),
         Some(Command::Error(a)) => quality_cmd::error(a),
         Some(Command::Pareto(a)) => quality_cmd::pareto(a),
+        Some(Command::Animate(a)) => animate::run(a),
         Some(Command::Check(a)) => quality_cmd::check(a),
         Some(Command::Scenes) => {
             for (name, about, _) in octomarch::scene::BUILTIN_SCENES {

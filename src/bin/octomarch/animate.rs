@@ -1,0 +1,212 @@
+//! `octomarch animate`: a frame range rendered into numbered PNGs, split deterministically into
+//! shards (`--shard K/N`, or the scheduler's own variables), each file written whole under a
+//! temporary name and renamed, frames already there skipped, Ctrl-C honoured between frames.
+
+use crate::Failure;
+use crate::args::{AnimateArgs, parse_size};
+use crate::render_cmd::write_png;
+use octomarch::RenderOptions;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Most frames one range may hold.
+const MAX_FRAMES: u64 = 1_000_000;
+
+/// The frames `start..end` (half-open, as Rust writes ranges).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameRange {
+    start: u64,
+    end: u64,
+}
+
+impl FrameRange {
+    /// Parses `A..B`.
+    pub fn parse(s: &str) -> Result<FrameRange, Failure> {
+        let bad = || Failure::input(format!("--frames: expected A..B such as 0..120 (B not included), got '{s}'"));
+        let (a, b) = s.split_once("..").ok_or_else(bad)?;
+        let (start, end): (u64, u64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+        if end <= start {
+            return Err(Failure::input(format!("--frames: the range {start}..{end} is empty or reversed")));
+        }
+        if end - start > MAX_FRAMES {
+            return Err(Failure::input(format!("--frames: at most {MAX_FRAMES} frames, got {}", end - start)));
+        }
+        Ok(FrameRange { start, end })
+    }
+}
+
+/// Which of `count` shards this process is: it takes every `count`-th frame from the `index`-th.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    index: u64,
+    count: u64,
+}
+
+impl Shard {
+    /// Parses `K/N`, `slurm` (`SLURM_ARRAY_TASK_ID` less `SLURM_ARRAY_TASK_MIN`, over
+    /// `SLURM_ARRAY_TASK_COUNT`) or `k8s/N` (`JOB_COMPLETION_INDEX` over N), reading the
+    /// variables through `var`.
+    pub fn parse(s: &str, var: impl Fn(&str) -> Option<String>) -> Result<Shard, Failure> {
+        let env = |name: &str| -> Result<u64, Failure> {
+            let v = var(name).ok_or_else(|| Failure::input(format!("--shard {s}: {name} is not set")))?;
+            v.trim().parse().map_err(|_| Failure::input(format!("--shard {s}: {name} is '{v}', not a number")))
+        };
+        let (index, count) = if s == "slurm" {
+            let min = if var("SLURM_ARRAY_TASK_MIN").is_some() { env("SLURM_ARRAY_TASK_MIN")? } else { 0 };
+            let id = env("SLURM_ARRAY_TASK_ID")?;
+            let index = id.checked_sub(min).ok_or_else(|| {
+                Failure::input(format!("--shard slurm: SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}"))
+            })?;
+            (index, env("SLURM_ARRAY_TASK_COUNT")?)
+        } else if let Some(n) = s.strip_prefix("k8s/") {
+            let n = n.parse().map_err(|_| Failure::input(format!("--shard {s}: expected k8s/N with N a number")))?;
+            (env("JOB_COMPLETION_INDEX")?, n)
+        } else {
+            let bad = || Failure::input(format!("--shard: expected K/N (such as 0/4), slurm or k8s/N, got '{s}'"));
+            let (k, n) = s.split_once('/').ok_or_else(bad)?;
+            (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?)
+        };
+        if count == 0 || index >= count {
+            return Err(Failure::input(format!(
+                "--shard {s}: shard {index} of {count} does not exist (K must be below N)"
+            )));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The frames of `range` this shard renders.
+    pub fn frames(&self, range: FrameRange) -> impl Iterator<Item = u64> + use<> {
+        (range.start + self.index..range.end).step_by(self.count as usize)
+    }
+}
+
+/// The file frame `i` goes to.
+fn frame_path(dir: &Path, i: u64) -> PathBuf {
+    dir.join(format!("frame_{i:05}.png"))
+}
+
+/// Whether `path` holds a finished frame of this size: frames are renamed into place only once
+/// written, so a file under a frame's name whose header reads back is complete.
+fn is_complete(path: &Path, (w, h): (u32, u32)) -> bool {
+    image::image_dimensions(path).is_ok_and(|d| d == (w, h))
+}
+
+pub fn run(a: AnimateArgs) -> Result<(), Failure> {
+    let (w, h) = parse_size(&a.size)?;
+    let range = FrameRange::parse(&a.frames)?;
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 10_000.0) {
+        return Err(Failure::input(format!("--fps: expected a number in (0, 10000], got {}", a.fps)));
+    }
+    let shard = Shard::parse(&a.shard, |v| std::env::var(v).ok())?;
+    let dir = Path::new(&a.output);
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::input(format!("-o: cannot create directory '{}': {e}", dir.display())))?;
+    let probe = dir.join(format!(".octomarch-write-test.{}", std::process::id()));
+    std::fs::write(&probe, b"")
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| Failure::input(format!("-o: cannot write into '{}': {e}", dir.display())))?;
+    let script = octomarch::scene::load_script(&a.scene)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // Without a handler (another one is installed) Ctrl-C simply ends the process: the frame
+        // being written is only a temporary file, so nothing is lost either way.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
+    }
+    let opts = RenderOptions::new(w, h);
+    let (mut rendered, mut skipped, mut ms) = (0u64, 0u64, Vec::new());
+    let mut interrupted = None;
+    for i in shard.frames(range) {
+        if stop.load(Ordering::SeqCst) {
+            interrupted = Some(i);
+            break;
+        }
+        let path = frame_path(dir, i);
+        if is_complete(&path, (w, h)) {
+            skipped += 1;
+            continue;
+        }
+        let start = Instant::now();
+        let scene = script.eval(i as f64 / a.fps)?;
+        if rendered == 0 {
+            for w in &scene.warnings {
+                eprintln!("warning: {}: {w}", a.scene);
+            }
+        }
+        let frame = octomarch::render(&scene, &opts);
+        write_png(&frame, &path.to_string_lossy())?;
+        ms.push(start.elapsed().as_secs_f64() * 1e3);
+        rendered += 1;
+        if !a.json {
+            eprintln!("frame {i} ({:.0} ms) -> {}", ms[ms.len() - 1], path.display());
+        }
+    }
+    ms.sort_by(f64::total_cmp);
+    let median = ms.get(ms.len() / 2).copied();
+    if a.json {
+        let v = json!({
+            "scene": a.scene, "frames": [range.start, range.end], "fps": a.fps, "shard": [shard.index, shard.count],
+            "rendered": rendered, "skipped": skipped, "ms_per_frame": median, "output": a.output,
+            "interrupted_at": interrupted,
+        });
+        println!("{v}");
+    }
+    eprintln!(
+        "animate: shard {}/{}: {rendered} rendered, {skipped} already there{}",
+        shard.index,
+        shard.count,
+        median.map_or(String::new(), |m| format!(", {m:.0} ms per frame"))
+    );
+    if let Some(i) = interrupted {
+        return Err(Failure {
+            code: 130,
+            message: format!("interrupted before frame {i}; run the same command again to resume"),
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_cover_a_range_exactly_once() {
+        let range = FrameRange::parse("3..50").unwrap();
+        let mut seen = vec![0; 50];
+        for k in 0..7 {
+            for i in Shard::parse(&format!("{k}/7"), |_| None).unwrap().frames(range) {
+                seen[i as usize] += 1;
+            }
+        }
+        assert!(seen[..3].iter().all(|&n| n == 0) && seen[3..].iter().all(|&n| n == 1), "{seen:?}");
+    }
+
+    #[test]
+    fn schedulers_variables_name_the_shard() {
+        let slurm = |name: &str| match name {
+            "SLURM_ARRAY_TASK_ID" => Some("5".to_string()),
+            "SLURM_ARRAY_TASK_MIN" => Some("4".to_string()),
+            "SLURM_ARRAY_TASK_COUNT" => Some("3".to_string()),
+            _ => None,
+        };
+        assert_eq!(Shard::parse("slurm", slurm).unwrap(), Shard { index: 1, count: 3 });
+        let k8s = |name: &str| (name == "JOB_COMPLETION_INDEX").then(|| "2".to_string());
+        assert_eq!(Shard::parse("k8s/4", k8s).unwrap(), Shard { index: 2, count: 4 });
+        assert!(Shard::parse("slurm", |_| None).is_err());
+        assert!(Shard::parse("k8s/2", |_| Some("2".to_string())).is_err());
+    }
+
+    #[test]
+    fn bad_ranges_and_shards_are_refused() {
+        for s in ["5..5", "9..3", "a..b", "3", "0..9999999"] {
+            assert!(FrameRange::parse(s).is_err(), "{s}");
+        }
+        for s in ["3/3", "0/0", "x", "1/", "-1/2"] {
+            assert!(Shard::parse(s, |_| None).is_err(), "{s}");
+        }
+    }
+}

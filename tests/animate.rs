@@ -1,0 +1,137 @@
+//! `octomarch animate`: shards as parallel processes cover a range exactly once, a rerun resumes,
+//! the scheduler's variables name the shard, and bad input exits 2 without writing a frame.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn animate(args: &[&str], env: &[(&str, &str)]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_octomarch"));
+    c.arg("animate").args(args);
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("octomarch-animate-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|r| r.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+fn summary(out: &Output) -> serde_json::Value {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+#[test]
+fn three_parallel_shards_render_every_frame_once_and_a_rerun_resumes() {
+    let dir = fresh_dir("shards");
+    let d = dir.to_string_lossy().into_owned();
+    let common = ["part6", "--frames", "0..12", "--fps", "24", "--size", "48x27", "-o", &d, "--json"];
+    let children: Vec<_> = (0..3)
+        .map(|k| {
+            let shard = format!("{k}/3");
+            let mut args = common.to_vec();
+            args.extend(["--shard", &shard]);
+            animate(&args, &[]).stdout(std::process::Stdio::piped()).spawn().expect("spawn a shard")
+        })
+        .collect();
+    let mut rendered = 0;
+    for c in children {
+        let v = summary(&c.wait_with_output().expect("shard ran"));
+        assert_eq!(v["skipped"], 0);
+        rendered += v["rendered"].as_u64().unwrap();
+    }
+    assert_eq!(rendered, 12, "the shards rendered {rendered} frames, not 12");
+    let want: Vec<String> = (0..12).map(|i| format!("frame_{i:05}.png")).collect();
+    assert_eq!(files(&dir), want, "every frame once, and no temporary file left");
+    // Frames differ over time (part 6 moves).
+    assert_ne!(std::fs::read(dir.join(&want[0])).unwrap(), std::fs::read(dir.join(&want[11])).unwrap());
+    // A rerun finds them all and renders nothing; a lost frame is rendered again.
+    std::fs::remove_file(dir.join(&want[5])).unwrap();
+    std::fs::write(dir.join(&want[7]), b"half a file").unwrap();
+    let v = summary(&animate(&common, &[]).output().unwrap());
+    assert_eq!((v["rendered"].as_u64(), v["skipped"].as_u64()), (Some(2), Some(10)), "{v}");
+    assert_eq!(files(&dir), want);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn slurm_and_kubernetes_variables_name_the_shard() {
+    let dir = fresh_dir("sched");
+    let d = dir.to_string_lossy().into_owned();
+    let args = ["part1", "--frames", "0..7", "--size", "16x9", "-o", &d, "--json", "--shard"];
+    let slurm = [("SLURM_ARRAY_TASK_ID", "1"), ("SLURM_ARRAY_TASK_COUNT", "3")];
+    let v = summary(&animate(&[&args[..], &["slurm"]].concat(), &slurm).output().unwrap());
+    assert_eq!(v["shard"], serde_json::json!([1, 3]));
+    let k8s = [("JOB_COMPLETION_INDEX", "0")];
+    let v = summary(&animate(&[&args[..], &["k8s/3"]].concat(), &k8s).output().unwrap());
+    assert_eq!(v["shard"], serde_json::json!([0, 3]));
+    // Shard 1 of 3 took frames 1 and 4, shard 0 took 0, 3 and 6.
+    let want: Vec<String> = [0, 1, 3, 4, 6].iter().map(|i| format!("frame_{i:05}.png")).collect();
+    assert_eq!(files(&dir), want);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_and_no_frame() {
+    let dir = fresh_dir("bad");
+    let d = dir.to_string_lossy().into_owned();
+    for bad in [
+        &["--frames", "5..5"][..],
+        &["--frames", "9..3"],
+        &["--frames", "0..99999999"],
+        &["--fps", "0"],
+        &["--fps", "-1"],
+        &["--shard", "3/3"],
+        &["--shard", "one/two"],
+        &["--shard", "slurm"],
+    ] {
+        let out = animate(&[&["part1", "-o", &d, "--size", "16x9"][..], bad].concat(), &[])
+            .env_remove("SLURM_ARRAY_TASK_ID")
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{bad:?}: {err}");
+        assert!(files(&dir).iter().all(|f| !f.starts_with("frame_")), "{bad:?} wrote a frame");
+    }
+    let out = animate(&["part1", "-o", "/proc/no/such/dir", "--size", "16x9"], &[]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Ctrl-C (SIGINT) stops after the frame being rendered: a clear message, exit 130, only whole
+/// frames on disk, and a rerun resumes from there.
+#[test]
+fn an_interrupt_stops_between_frames() {
+    let dir = fresh_dir("sigint");
+    let d = dir.to_string_lossy().into_owned();
+    let args = ["part6", "--frames", "0..100000", "--size", "64x36", "-o", &d];
+    let child = animate(&args, &[]).stderr(std::process::Stdio::piped()).spawn().expect("spawn");
+    // Wait for the first frames, then interrupt.
+    let started = std::time::Instant::now();
+    while files(&dir).iter().filter(|f| f.starts_with("frame_")).count() < 3 {
+        assert!(started.elapsed().as_secs() < 60, "no frames after a minute");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill");
+    assert!(status.success());
+    let out = child.wait_with_output().expect("animate ran");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted before frame") && err.contains("again to resume"), "{err}");
+    let frames = files(&dir);
+    assert!(frames.iter().all(|f| f.starts_with("frame_") && f.ends_with(".png")), "left behind: {frames:?}");
+    assert!(frames.len() < 100000);
+    let _ = std::fs::remove_dir_all(&dir);
+}
