@@ -129,9 +129,52 @@ fn an_interrupt_stops_between_frames() {
     let out = child.wait_with_output().expect("animate ran");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{err}");
+    // stderr is a pipe here, not a terminal: plain lines, no progress bar.
+    assert!(!err.contains('\u{1b}') && !err.contains('\r'), "a progress bar was drawn into a pipe: {err:?}");
+    assert!(err.lines().any(|l| l.starts_with("frame ")), "no per-frame lines: {err}");
     assert!(err.contains("interrupted before frame") && err.contains("again to resume"), "{err}");
     let frames = files(&dir);
     assert!(frames.iter().all(|f| f.starts_with("frame_") && f.ends_with(".png")), "left behind: {frames:?}");
     assert!(frames.len() < 100000);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// SIGKILL mid-frame: what is left under frame names decodes, and a rerun renders only what is
+/// missing (its `skipped` counts the frames already there) and clears the killed run's
+/// temporary file.
+#[test]
+fn a_killed_run_leaves_only_whole_frames_and_resumes() {
+    let dir = fresh_dir("sigkill");
+    let d = dir.to_string_lossy().into_owned();
+    let mut child = animate(&["part6", "--frames", "0..100000", "--size", "96x54", "-o", &d], &[])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let started = std::time::Instant::now();
+    while files(&dir).iter().filter(|f| f.starts_with("frame_")).count() < 5 {
+        assert!(started.elapsed().as_secs() < 60, "no frames after a minute");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reaped");
+    let done: Vec<String> = files(&dir).into_iter().filter(|f| f.starts_with("frame_")).collect();
+    for f in &done {
+        assert!(image::open(dir.join(f)).is_ok(), "{f} does not decode");
+    }
+    // A temporary file as a killed writer leaves it: a partial PNG under a dead process's id.
+    std::fs::write(dir.join(".frame_99999.png.4000000.tmp"), b"\x89PNG partial").unwrap();
+    let end = done.len() + 3;
+    let frames = format!("0..{end}");
+    let v = summary(
+        &animate(&["part6", "--frames", &frames, "--size", "96x54", "-o", &d, "--json"], &[]).output().unwrap(),
+    );
+    let already = done.iter().filter(|f| f[6..11].parse::<usize>().is_ok_and(|i| i < end)).count() as u64;
+    assert_eq!(v["skipped"].as_u64(), Some(already), "{v}");
+    assert_eq!(v["rendered"].as_u64(), Some(end as u64 - already), "{v}");
+    let left = files(&dir);
+    assert!(left.iter().all(|f| f.starts_with("frame_")), "left behind: {left:?}");
+    for f in &left {
+        assert!(image::open(dir.join(f)).is_ok(), "{f} does not decode");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

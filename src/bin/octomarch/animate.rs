@@ -94,6 +94,28 @@ fn is_complete(path: &Path, (w, h): (u32, u32)) -> bool {
     image::image_dimensions(path).is_ok_and(|d| d == (w, h))
 }
 
+/// Removes the temporary frame files that killed runs left in `dir`: those whose writer (the
+/// process id in their name) is gone. Other shards' live temporaries are left alone. (Only where
+/// `/proc` tells which processes live; elsewhere nothing is removed.)
+fn remove_stale_temporaries(dir: &Path) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.filter_map(Result::ok) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        // `write_png`'s temporaries: `.frame_00042.png.PID.tmp`.
+        let Some(pid) =
+            name.strip_prefix(".frame_").and_then(|r| r.strip_suffix(".tmp")).and_then(|r| r.rsplit('.').next())
+        else {
+            continue;
+        };
+        if pid.parse::<u32>().is_ok() && !Path::new("/proc").join(pid).exists() {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
 pub fn run(a: AnimateArgs) -> Result<(), Failure> {
     let (w, h) = parse_size(&a.size)?;
     let range = FrameRange::parse(&a.frames)?;
@@ -108,6 +130,7 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
     std::fs::write(&probe, b"")
         .and_then(|()| std::fs::remove_file(&probe))
         .map_err(|e| Failure::input(format!("-o: cannot write into '{}': {e}", dir.display())))?;
+    remove_stale_temporaries(dir);
     let script = octomarch::scene::load_script(&a.scene)?;
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -117,6 +140,9 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
     }
     let opts = RenderOptions::new(w, h);
+    let todo = shard.frames(range).count() as u64;
+    let bar = crate::progress::bar(todo, &format!("animate {}", a.scene), a.json);
+    let lines = !a.json && !crate::progress::shown(a.json);
     let (mut rendered, mut skipped, mut ms) = (0u64, 0u64, Vec::new());
     let mut interrupted = None;
     for i in shard.frames(range) {
@@ -127,6 +153,7 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
         let path = frame_path(dir, i);
         if is_complete(&path, (w, h)) {
             skipped += 1;
+            bar.inc(1);
             continue;
         }
         let start = Instant::now();
@@ -140,10 +167,12 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
         write_png(&frame, &path.to_string_lossy())?;
         ms.push(start.elapsed().as_secs_f64() * 1e3);
         rendered += 1;
-        if !a.json {
+        bar.inc(1);
+        if lines {
             eprintln!("frame {i} ({:.0} ms) -> {}", ms[ms.len() - 1], path.display());
         }
     }
+    bar.finish_and_clear();
     ms.sort_by(f64::total_cmp);
     let median = ms.get(ms.len() / 2).copied();
     if a.json {

@@ -4,6 +4,7 @@
 mod animate;
 mod args;
 mod bench;
+mod progress;
 mod quality_cmd;
 mod render_cmd;
 mod window_cmd;

@@ -8,7 +8,6 @@ use octomarch::march::MarchSettings;
 use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, sweep};
 use octomarch::{Outputs, RenderOptions, render};
 use serde_json::json;
-use std::io::Write;
 use std::time::Instant;
 
 /// PSNR for JSON: identical frames (infinite PSNR) report 999.
@@ -77,15 +76,15 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
     let all = pool(0)?;
     let opts = RenderOptions::new(w, h);
     let grid = settings_grid(&scene.march);
+    let bar = crate::progress::bar(grid.len() as u64, &format!("pareto {}", a.scene.scene), a.json);
     let (points, reference_ms) = all.install(|| {
         sweep(&scene, &opts, &grid, a.repeats, |done, total| {
-            if done % 32 == 0 || done == total {
-                eprint!("\rpareto {}: {done}/{total} settings", a.scene.scene);
-                let _ = std::io::stderr().flush();
-            }
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
         })
     });
-    eprintln!();
+    bar.finish_and_clear();
+    eprintln!("pareto {}: {} settings swept", a.scene.scene, grid.len());
     let article =
         MarchSettings { min_dist: scene.march.min_dist, max_dist: scene.march.max_dist, ..MarchSettings::ARTICLE };
     let default =
