@@ -178,3 +178,41 @@ fn a_killed_run_leaves_only_whole_frames_and_resumes() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `octomarch gif` assembles the frames into one animated GIF with every frame in order; bad
+/// input exits 2 and writes nothing.
+#[test]
+fn frames_become_an_animated_gif() {
+    use image::AnimationDecoder;
+    let dir = fresh_dir("gif");
+    let d = dir.to_string_lossy().into_owned();
+    summary(&animate(&["part6", "--frames", "0..6", "--size", "48x27", "-o", &d, "--json"], &[]).output().unwrap());
+    let gif = dir.join("clip.gif");
+    let run = |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_octomarch")).arg("gif").args(args).output().unwrap();
+    let out = run(&[&d, "-o", &gif.to_string_lossy(), "--fps", "12"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let decoder =
+        image::codecs::gif::GifDecoder::new(std::io::BufReader::new(std::fs::File::open(&gif).unwrap())).unwrap();
+    let frames = decoder.into_frames().collect_frames().expect("the GIF decodes");
+    assert_eq!(frames.len(), 6);
+    assert_eq!(frames[0].buffer().dimensions(), (48, 27));
+    // GIF delays are whole hundredths of a second: 1/12 s is stored as 80 ms.
+    let (n, dd) = frames[0].delay().numer_denom_ms();
+    assert!((75.0..=90.0).contains(&(n as f64 / dd as f64)), "delay {n}/{dd} ms");
+    for bad in [
+        vec![d.clone(), "-o".into(), dir.join("x.png").to_string_lossy().into_owned()],
+        vec![
+            dir.join("none").to_string_lossy().into_owned(),
+            "-o".into(),
+            dir.join("y.gif").to_string_lossy().into_owned(),
+        ],
+        vec![d.clone(), "-o".into(), dir.join("z.gif").to_string_lossy().into_owned(), "--fps".into(), "0".into()],
+    ] {
+        let args: Vec<&str> = bad.iter().map(String::as_str).collect();
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert_eq!(String::from_utf8_lossy(&out.stderr).trim_end().lines().count(), 1);
+    }
+    assert!(!dir.join("z.gif").exists() && !dir.join("y.gif").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -3,7 +3,7 @@
 //! temporary name and renamed, frames already there skipped, Ctrl-C honoured between frames.
 
 use crate::Failure;
-use crate::args::{AnimateArgs, parse_size};
+use crate::args::{AnimateArgs, GifArgs, parse_size};
 use crate::render_cmd::write_png;
 use octomarch::RenderOptions;
 use serde_json::json;
@@ -195,6 +195,74 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
             message: format!("interrupted before frame {i}; run the same command again to resume"),
         });
     }
+    Ok(())
+}
+
+/// `octomarch gif`: the frames in a directory, in frame order, as one looping animated GIF
+/// (each frame quantised to its own 256-colour palette), written through a temporary file.
+pub fn gif(a: GifArgs) -> Result<(), Failure> {
+    use image::codecs::gif::{GifEncoder, Repeat};
+    use image::{Delay, Frame};
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 100.0) {
+        return Err(Failure::input(format!(
+            "--fps: expected a number in (0, 100] (GIF delays are 1/100 s), got {}",
+            a.fps
+        )));
+    }
+    let out = Path::new(&a.output);
+    if out.extension().is_none_or(|e| !e.eq_ignore_ascii_case("gif")) {
+        return Err(Failure::input(format!("-o: '{}' does not end in .gif", a.output)));
+    }
+    let dir = Path::new(&a.dir);
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| Failure::input(format!("cannot read directory '{}': {e}", a.dir)))?;
+    let mut frames: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("frame_") && n.ends_with(".png"))
+        })
+        .collect();
+    frames.sort();
+    if frames.is_empty() {
+        return Err(Failure::input(format!("'{}' holds no frame_NNNNN.png files (see `octomarch animate`)", a.dir)));
+    }
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let tmp = parent.join(format!(
+        ".{}.{}.tmp",
+        out.file_name().map(|n| n.to_string_lossy()).unwrap_or_default(),
+        std::process::id()
+    ));
+    let write = || -> Result<(), Failure> {
+        let cannot_write = |e: &dyn std::fmt::Display| Failure::runtime(format!("cannot write {}: {e}", a.output));
+        let file = std::fs::File::create(&tmp).map_err(|e| cannot_write(&e))?;
+        let mut enc = GifEncoder::new_with_speed(std::io::BufWriter::new(file), 10);
+        enc.set_repeat(Repeat::Infinite).map_err(|e| cannot_write(&e))?;
+        let delay = Delay::from_numer_denom_ms(1000, (a.fps.round() as u32).max(1));
+        let mut size = None;
+        for p in &frames {
+            let img =
+                image::open(p).map_err(|e| Failure::input(format!("cannot read {}: {e}", p.display())))?.to_rgba8();
+            let first = *size.get_or_insert(img.dimensions());
+            if first != img.dimensions() {
+                let (w, h) = img.dimensions();
+                return Err(Failure::input(format!(
+                    "{} is {w}x{h}, the first frame {}x{}",
+                    p.display(),
+                    first.0,
+                    first.1
+                )));
+            }
+            enc.encode_frame(Frame::from_parts(img, 0, 0, delay)).map_err(|e| cannot_write(&e))?;
+        }
+        drop(enc);
+        std::fs::rename(&tmp, out).map_err(|e| cannot_write(&e))
+    };
+    if let Err(e) = write() {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    eprintln!("gif: {} frames at {} fps -> {}", frames.len(), a.fps, a.output);
     Ok(())
 }
 

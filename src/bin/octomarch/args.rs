@@ -31,6 +31,8 @@ pub enum Command {
     Check(CheckArgs),
     /// Render a frame range into DIR/frame_NNNNN.png, in shards for a cluster, resuming.
     Animate(AnimateArgs),
+    /// Assemble the frames `animate` wrote into an animated GIF, for sharing.
+    Gif(GifArgs),
     /// List the built-in scenes.
     Scenes,
 }
@@ -94,6 +96,18 @@ pub struct AnimateArgs {
     /// Print one JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct GifArgs {
+    /// The directory holding frame_NNNNN.png files.
+    pub dir: String,
+    /// The GIF to write.
+    #[arg(short, long)]
+    pub output: String,
+    /// Frames per second of the GIF (GIF delays are in hundredths of a second).
+    #[arg(long, default_value_t = 24.0, allow_negative_numbers = true)]
+    pub fps: f64,
 }
 
 #[derive(Args, Debug)]

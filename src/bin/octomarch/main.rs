@@ -71,6 +71,7 @@ fn main() -> ExitCode {
         Some(Command::Error(a)) => quality_cmd::error(a),
         Some(Command::Pareto(a)) => quality_cmd::pareto(a),
         Some(Command::Animate(a)) => animate::run(a),
+        Some(Command::Gif(a)) => animate::gif(a),
         Some(Command::Check(a)) => quality_cmd::check(a),
         Some(Command::Scenes) => {
             for (name, about, _) in octomarch::scene::BUILTIN_SCENES {

@@ -20,3 +20,16 @@ pub fn bar(len: u64, what: &str, json: bool) -> ProgressBar {
         .unwrap_or_else(|_| ProgressStyle::default_bar());
     ProgressBar::new(len).with_style(style).with_message(what.to_string())
 }
+
+/// A spinner with the elapsed time for work of unknown length (`what`), ticking on its own
+/// thread; hidden where [`shown`] says no.
+pub fn spinner(what: &str, json: bool) -> ProgressBar {
+    if !shown(json) {
+        return ProgressBar::hidden();
+    }
+    let style = ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+        .unwrap_or_else(|_| ProgressStyle::default_spinner());
+    let s = ProgressBar::new_spinner().with_style(style).with_message(what.to_string());
+    s.enable_steady_tick(std::time::Duration::from_millis(120));
+    s
+}

@@ -34,7 +34,9 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
         times.sort_by(f64::total_cmp);
         (f, times[1])
     });
+    let spin = crate::progress::spinner(&format!("f64 reference of {} at {w}x{h}", a.scene.scene), a.json);
     let reference = all.install(|| render_reference(&scene, &opts));
+    spin.finish_and_clear();
     let e = compare(&frame, &reference);
     if let Some(out) = &a.output {
         let mut img = frame.clone();
