@@ -88,6 +88,16 @@ fn frame_path(dir: &Path, i: u64) -> PathBuf {
     dir.join(format!("frame_{i:05}.png"))
 }
 
+/// Sorts frame files by frame number: past 99 999 the names grow a digit and no longer sort as
+/// text.
+fn sort_frames(frames: &mut [PathBuf]) {
+    let number = |p: &PathBuf| -> u64 {
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        name.trim_start_matches("frame_").trim_end_matches(".png").parse().unwrap_or(u64::MAX)
+    };
+    frames.sort_by_key(number);
+}
+
 /// Whether `path` holds a finished frame of this size: frames are renamed into place only once
 /// written, so a file under a frame's name whose header reads back is complete.
 fn is_complete(path: &Path, (w, h): (u32, u32)) -> bool {
@@ -223,7 +233,7 @@ pub fn gif(a: GifArgs) -> Result<(), Failure> {
             p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("frame_") && n.ends_with(".png"))
         })
         .collect();
-    frames.sort();
+    sort_frames(&mut frames);
     if frames.is_empty() {
         return Err(Failure::input(format!("'{}' holds no frame_NNNNN.png files (see `octomarch animate`)", a.dir)));
     }
@@ -295,6 +305,15 @@ mod tests {
         assert_eq!(Shard::parse("k8s/4", k8s).unwrap(), Shard { index: 2, count: 4 });
         assert!(Shard::parse("slurm", |_| None).is_err());
         assert!(Shard::parse("k8s/2", |_| Some("2".to_string())).is_err());
+    }
+
+    #[test]
+    fn frames_sort_by_number_past_five_digits() {
+        let dir = Path::new("d");
+        let mut v: Vec<PathBuf> = [100_000, 99_999, 7, 100_001].iter().map(|&i| frame_path(dir, i)).collect();
+        sort_frames(&mut v);
+        let names: Vec<String> = v.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+        assert_eq!(names, ["frame_00007.png", "frame_99999.png", "frame_100000.png", "frame_100001.png"]);
     }
 
     #[test]
