@@ -12,7 +12,7 @@ mod tile;
 
 pub use batch::{BATCH, BatchPacket, RayBatch};
 pub use cone::{Cone, cone_starts};
-pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingsError, StepCap};
+pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingValue, SettingsError, StepCap};
 pub use stream::{StreamStats, march_stream};
 pub use tile::{Strategy, TileCost, TileMarcher};
 

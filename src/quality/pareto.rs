@@ -5,7 +5,7 @@
 use super::metrics::{ErrorReport, compare};
 use super::reference::render_reference;
 use crate::lanes::SimdLanes;
-use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
+use crate::march::{EpsilonMode, MarchSettings, NormalMode, SettingValue, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::Scene;
 use std::time::Instant;
@@ -32,20 +32,21 @@ impl ParetoPoint {
     }
 }
 
-/// March settings as a JSON object with the scene language's keys.
+/// March settings as a JSON object with the scene language's keys (the distance range left out:
+/// the sweep keeps the scene's).
 pub fn settings_json(s: &MarchSettings) -> serde_json::Value {
-    serde_json::json!({
-        "max_steps": s.max_steps,
-        "epsilon": s.epsilon,
-        "epsilon_mode": match s.epsilon_mode { EpsilonMode::Absolute => "absolute", EpsilonMode::Pixel => "pixel" },
-        "omega": s.omega,
-        "normals": match s.normals { NormalMode::Central => "central", NormalMode::Tetra => "tetra" },
-        "normal_epsilon": s.normal_epsilon,
-        "step_cap": match s.step_cap { StepCap::Miss => "miss", StepCap::Best => "best" },
-        "refine": s.refine,
-        "bounds": s.bounds,
-        "cone": s.cone,
-    })
+    let mut m = serde_json::Map::new();
+    for key in MarchSettings::KEYS.iter().filter(|k| !matches!(**k, "min_dist" | "max_dist")) {
+        let v = match s.get(key) {
+            Some(SettingValue::Number(n)) if *key == "max_steps" => serde_json::json!(n as u32),
+            Some(SettingValue::Number(n)) => serde_json::json!(n),
+            Some(SettingValue::Text(t)) => serde_json::json!(t),
+            Some(SettingValue::Flag(b)) => serde_json::json!(b),
+            None => continue,
+        };
+        m.insert(key.to_string(), v);
+    }
+    serde_json::Value::Object(m)
 }
 
 /// The sweep: ε on an absolute and a pixel ladder, ω ∈ {1, 1.2, 1.4, 1.6}, three step caps,

@@ -4,11 +4,11 @@
 use super::Scene;
 use super::vocabulary::suggestion;
 use crate::camera::Camera;
-use crate::march::{EpsilonMode, NormalMode, StepCap};
+use crate::march::SettingValue;
 use crate::sdf::{self, Material, Sdf, SdfError};
 use crate::shade::{Fog, Light};
 use glam::DVec3;
-use rhai::{Array, Dynamic, Engine, EvalAltResult, ImmutableString, Map, Position, Scope};
+use rhai::{Array, Dynamic, Engine, EvalAltResult, Map, Position, Scope};
 use std::cell::RefCell;
 use std::fmt;
 use std::path::Path;
@@ -475,64 +475,14 @@ fn register_scene(e: &mut Engine, warnings: &Warnings) {
 fn apply_march(s: &mut Scene, m: &Map) -> Rr<()> {
     let mut ms = s.march;
     for (key, v) in m {
-        let text = || -> Rr<ImmutableString> {
-            v.clone().into_immutable_string().or_else(|t| fail(format!("march: {key} must be a string, got {t}")))
+        let value = if let Ok(b) = v.as_bool() {
+            SettingValue::Flag(b)
+        } else if let Ok(t) = v.clone().into_immutable_string() {
+            SettingValue::Text(t.to_string())
+        } else {
+            SettingValue::Number(num(v, &format!("march: {key}"))?)
         };
-        match key.as_str() {
-            "max_steps" => {
-                let n = num(v, "march: max_steps")?;
-                if !(n.fract() == 0.0 && (1.0..=100_000.0).contains(&n)) {
-                    return fail(format!("march: max_steps must be an integer in 1..=100000, got {n}"));
-                }
-                ms.max_steps = n as u32;
-            }
-            "epsilon" => ms.epsilon = num(v, "march: epsilon")?,
-            "epsilon_mode" => {
-                ms.epsilon_mode = match text()?.as_str() {
-                    "absolute" => EpsilonMode::Absolute,
-                    "pixel" => EpsilonMode::Pixel,
-                    o => return fail(format!("march: epsilon_mode must be \"absolute\" or \"pixel\", got \"{o}\"")),
-                }
-            }
-            "min_dist" => ms.min_dist = num(v, "march: min_dist")?,
-            "max_dist" => ms.max_dist = num(v, "march: max_dist")?,
-            "omega" => ms.omega = num(v, "march: omega")?,
-            "normals" => {
-                ms.normals = match text()?.as_str() {
-                    "central" => NormalMode::Central,
-                    "tetra" => NormalMode::Tetra,
-                    o => return fail(format!("march: normals must be \"central\" or \"tetra\", got \"{o}\"")),
-                }
-            }
-            "normal_epsilon" => ms.normal_epsilon = num(v, "march: normal_epsilon")?,
-            "step_cap" => {
-                ms.step_cap = match text()?.as_str() {
-                    "miss" => StepCap::Miss,
-                    "best" => StepCap::Best,
-                    o => return fail(format!("march: step_cap must be \"miss\" or \"best\", got \"{o}\"")),
-                }
-            }
-            "bounds" => {
-                ms.bounds = v
-                    .as_bool()
-                    .or_else(|_| fail(format!("march: bounds must be true or false, got {}", v.type_name())))?
-            }
-            "cone" => {
-                ms.cone = v
-                    .as_bool()
-                    .or_else(|_| fail(format!("march: cone must be true or false, got {}", v.type_name())))?
-            }
-            "refine" => {
-                ms.refine = v
-                    .as_bool()
-                    .or_else(|_| fail(format!("march: refine must be true or false, got {}", v.type_name())))?
-            }
-            other => {
-                return fail(format!(
-                    "march: unknown setting '{other}' (known: max_steps, epsilon, epsilon_mode, min_dist, max_dist, omega, normals, normal_epsilon, step_cap, refine, cone, bounds)"
-                ));
-            }
-        }
+        ms.set(key, &value).or_else(|e| fail(format!("march: {e}")))?;
     }
     ms.validate().or_else(|e| fail(e.to_string()))?;
     s.march = ms;
