@@ -27,6 +27,15 @@ fn files(dir: &Path) -> Vec<String> {
     v
 }
 
+/// Waits until `dir` holds `n` finished frames (a minute at most).
+fn wait_for_frames(dir: &Path, n: usize) {
+    let started = std::time::Instant::now();
+    while files(dir).iter().filter(|f| f.starts_with("frame_")).count() < n {
+        assert!(started.elapsed().as_secs() < 60, "no {n} frames after a minute");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
 fn summary(out: &Output) -> serde_json::Value {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     serde_json::from_slice(&out.stdout).expect("one JSON object")
@@ -119,11 +128,7 @@ fn an_interrupt_stops_between_frames() {
     let args = ["part6", "--frames", "0..100000", "--size", "64x36", "-o", &d];
     let child = animate(&args, &[]).stderr(std::process::Stdio::piped()).spawn().expect("spawn");
     // Wait for the first frames, then interrupt.
-    let started = std::time::Instant::now();
-    while files(&dir).iter().filter(|f| f.starts_with("frame_")).count() < 3 {
-        assert!(started.elapsed().as_secs() < 60, "no frames after a minute");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    wait_for_frames(&dir, 3);
     let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill");
     assert!(status.success());
     let out = child.wait_with_output().expect("animate ran");
@@ -150,11 +155,7 @@ fn a_killed_run_leaves_only_whole_frames_and_resumes() {
         .stderr(std::process::Stdio::null())
         .spawn()
         .expect("spawn");
-    let started = std::time::Instant::now();
-    while files(&dir).iter().filter(|f| f.starts_with("frame_")).count() < 5 {
-        assert!(started.elapsed().as_secs() < 60, "no frames after a minute");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    wait_for_frames(&dir, 5);
     child.kill().expect("SIGKILL");
     child.wait().expect("reaped");
     let done: Vec<String> = files(&dir).into_iter().filter(|f| f.starts_with("frame_")).collect();

@@ -6,6 +6,7 @@
 
 use super::cull::FramePlanes;
 use super::packet::{EffectTrees, Marched, PacketCtx, shade_packet};
+use super::prepared::EffectsCull;
 use super::tiling::{BLOCK, MAX_CONES, TILE_W, cone_cell, cone_index, tile_cones};
 use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
@@ -141,12 +142,16 @@ struct Band<'a, T: Real> {
 }
 
 impl<T: Real> Band<'_, T> {
+    /// The pruning of shadow and occlusion rays, where this band's packets shade with them.
+    fn effects_cull(&self) -> Option<&EffectsCull<T>> {
+        let p = self.p;
+        p.effects_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)
+    }
+
     /// The box of the hit points of the first `rays` rays of `b`, where culling is on and a
     /// normal tree or effect trees will use it (`None`: no hit, or nothing uses it).
     fn hit_box(&self, b: &RayBatch<T>, rays: usize) -> Option<Aabb> {
-        let p = self.p;
-        let effects = p.effects_cull.is_some() && p.cull && self.packets.view == View::Color;
-        if self.variants.is_none() || !(effects || self.packets.needs_normals()) {
+        if self.variants.is_none() || !(self.effects_cull().is_some() || self.packets.needs_normals()) {
             return None;
         }
         Some(b.hit_box(rays, self.origin)).filter(|h| !h.is_empty())
@@ -172,7 +177,7 @@ impl<T: Real> Band<'_, T> {
     /// nothing was hit.
     fn effect_trees(&self, hits: Option<&Aabb>) -> Option<EffectTrees<T>> {
         let p = self.p;
-        let cull = p.effects_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)?;
+        let cull = self.effects_cull()?;
         let hits = hits?;
         let mut trees = EffectTrees::full();
         // Hit points lie within the frame's slack of a surface (see `EffectsCull`).

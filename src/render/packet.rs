@@ -110,10 +110,8 @@ pub(crate) fn shade_packet<T: Real>(
                 }
             }
             View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, shown),
-            View::Depth => {
-                let g = T::one() - t * T::splat(1.0 / march_s.max_dist);
-                V3::select(hit, V3::new(g, g, g), shown)
-            }
+            // Greyed once the whole frame is marched: the ramp spans the frame's own depths.
+            View::Depth => shown,
             View::Steps => shown,
         };
         let nan = shown.x.is_nan() | shown.y.is_nan() | shown.z.is_nan();

@@ -212,9 +212,7 @@ fn run_loop(
     let gone = || WindowError::Io("the render thread stopped".to_string());
     let mut source = Source::open(&cfg.scene)?;
     let mut scene = source.script.eval(cfg.time)?;
-    for w in &scene.warnings {
-        eprintln!("warning: {}: {w}", cfg.scene);
-    }
+    show_warnings(&scene, &cfg.scene);
     let mut animated = source.script.is_animated(cfg.time);
     let (mut ww, mut wh) = (cfg.width as usize, cfg.height as usize);
     let opts = WindowOptions { resize: true, ..WindowOptions::default() };
@@ -271,9 +269,7 @@ fn run_loop(
         if let Some(result) = source.poll() {
             match result.and_then(|()| source.script.eval(v.t)) {
                 Ok(s) => {
-                    for w in &s.warnings {
-                        eprintln!("warning: {}: {w}", cfg.scene);
-                    }
+                    show_warnings(&s, &cfg.scene);
                     scene = s;
                     animated = source.script.is_animated(v.t);
                     v.error = None;
@@ -398,6 +394,13 @@ fn run_loop(
 /// Shows `buffer` (0RGB, `size` pixels) in the window.
 fn present(window: &mut Window, buffer: &[u32], (ww, wh): (usize, usize)) -> Result<(), WindowError> {
     window.update_with_buffer(buffer, ww, wh).map_err(|e| WindowError::Io(format!("window update failed: {e}")))
+}
+
+/// Prints a freshly loaded scene's warnings (once per load, not per animated frame).
+fn show_warnings(scene: &Scene, name: &str) {
+    for w in &scene.warnings {
+        eprintln!("warning: {name}: {w}");
+    }
 }
 
 fn median(v: &mut [f64]) -> f64 {
