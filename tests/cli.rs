@@ -192,7 +192,14 @@ fn error_pareto_and_check_json_fields() {
     assert!(v["psnr_db"].as_f64().unwrap() > 30.0);
     assert_eq!(v["reference_exhausted"].as_u64(), Some(0), "part 4's reference resolves every pixel: {v}");
     assert!(v["hit_mismatch_resolved"].as_f64().is_some());
+    assert!(v["shadow_psnr_db"].is_null(), "part 4 has no shadows: {v}");
     assert!(d.join("err.png").exists());
+    // With soft shadows, the shadow term is measured against the dense penumbra on its own.
+    let out = octomarch(&["error", "showcase", "--size", "64x36", "--json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let db = json(&out)["shadow_psnr_db"].as_f64().expect("the showcase has shadows");
+    assert!(db > 30.0, "showcase shadow term {db} dB");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("shadows"));
 
     let out = octomarch(&["pareto", "part4", "--size", "32x18", "--repeats", "1", "-o", "par", "--json"], &d);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -218,6 +225,13 @@ fn error_pareto_and_check_json_fields() {
 
     let out = octomarch(&["render", "part4", "--size", "48x27", "--view", "error", "-o", "e.png"], &d);
     assert!(out.status.success());
+    // The shadows view: grey visibility on hits, the background elsewhere.
+    let out = octomarch(&["render", "showcase", "--size", "64x36", "--view", "shadows", "-o", "s.png"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let img = image::open(d.join("s.png")).unwrap().to_rgb8();
+    let grey = img.pixels().filter(|p| p[0] == p[1] && p[1] == p[2]).count();
+    let dark = img.pixels().filter(|p| p[0] == p[1] && p[1] == p[2] && p[0] < 128).count();
+    assert!(grey > img.len() / 3 / 3 && dark > 0, "{grey} grey pixels, {dark} in shadow");
 }
 
 /// Every built-in scene (the article's parts, the showcase, the stress suite) passes `check`.

@@ -10,19 +10,34 @@ use octomarch::sdf::simplify;
 use octomarch::shade::soft_shadow;
 use octomarch::{DVec3, Real, SimdLanes, V3};
 
-/// Inigo Quilez's soft shadow with every sample evaluated, masked per lane: the result
-/// `soft_shadow` must give.
+/// The soft shadow with every sample evaluated, masked per lane, written out again as the
+/// oracle: Inigo Quilez's `min k·d/t` over steps of `d` clamped to `[10⁻³, max(0.5, t/5)]`, at
+/// most 256 samples, plus a look between two samples wherever the lowest the tree can be there
+/// could put the term below the result. `soft_shadow` must give it bit for bit.
 fn plain_shadow<T: Real>(f: &Eval<T>, p: V3<T>, l: V3<T>, max_t: T, k: f64, active: T::Mask) -> (T, u32) {
     let k = T::splat(k);
+    let (zero, half) = (T::zero(), T::splat(0.5));
     let (mut res, mut t, mut active, mut evals) = (T::one(), T::splat(1e-3), active, 0);
-    for _ in 0..64 {
+    let (mut previous, mut s) = (T::splat(1e6), T::one());
+    for _ in 0..256 {
         if !T::any(active) {
             break;
         }
         let d = f(&(p + l * t));
         evals += 1;
-        res = T::select(active, res.min(k * d / t), res);
-        t = t + d.clamp(T::splat(1e-3), T::splat(0.5));
+        let mut sample = k * d / t;
+        // The 1-Lipschitz bounds from both samples meet `y` back from `t`.
+        let y = ((s + d - previous) * half).clamp(zero, s);
+        let dip = k * (d - y).max(previous - (s - y)).max(zero) / (t - y);
+        let look = active & dip.lt(res.min(sample)) & y.gt(zero) & y.lt(s);
+        if T::any(look) {
+            sample = T::select(look, sample.min(k * f(&(p + l * (t - y))) / (t - y)), sample);
+            evals += 1;
+        }
+        res = T::select(active, res.min(sample), res);
+        let step = d.clamp(T::splat(1e-3), T::splat(0.5).max(t * T::splat(0.2)));
+        (previous, s) = (d, step);
+        t = t + step;
         active = active & res.gt(T::splat(1e-3)) & t.lt(max_t);
     }
     (res.clamp(T::zero(), T::one()), evals)
@@ -68,6 +83,7 @@ fn skipped_samples_change_no_visibility_in_one_lane() {
 fn skipped_samples_change_no_visibility_in_packets() {
     let mut rng = Rng::new(12);
     let lanes = SimdLanes::LANES;
+    let (mut plain_evals, mut evals) = (0u64, 0u64);
     for (name, sdf) in catalogue() {
         let tree = simplify(&sdf);
         let wide = compile::<SimdLanes>(&tree);
@@ -80,11 +96,14 @@ fn skipped_samples_change_no_visibility_in_packets() {
             let max_t = SimdLanes::from_lanes(|i| chunk[i].2 as f64);
             let (got, e1) = soft_shadow(&wide, start, dir, max_t, k as f64, active, tree.lipschitz() <= 1.0);
             let (want, e0) = plain_shadow(&wide, start, dir, max_t, k as f64, active);
-            assert!(e1 <= e0, "{name}: the skipping evaluated more ({e1} > {e0})");
+            // A packet may look between samples in a round where the plain loop's lanes do not
+            // (its lanes skip apart), so only the totals are compared.
+            (plain_evals, evals) = (plain_evals + e0 as u64, evals + e1 as u64);
             for (i, &(p, l, ..)) in chunk.iter().enumerate() {
                 let (got, want) = (got.lane(i) as f32, want.lane(i) as f32);
                 assert_eq!(got.to_bits(), want.to_bits(), "{name}, lane {i}: p {p}, l {l}, k {k}: {got} != {want}");
             }
         }
     }
+    assert!(evals < plain_evals, "packets: skipping saved nothing ({evals} of {plain_evals} evaluations)");
 }

@@ -4,11 +4,13 @@
 mod check;
 mod metrics;
 mod pareto;
+mod penumbra;
 mod plot;
 mod reference;
 
 pub use check::{CheckReport, NodeFindings, check};
 pub use metrics::{ErrorReport, compare, error_image};
 pub use pareto::{ParetoPoint, pareto_front, settings_grid, sweep};
+pub use penumbra::shadow_psnr;
 pub use plot::plot_pareto;
 pub use reference::{REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, reference_settings, render_reference};

@@ -61,6 +61,8 @@ fn reference_pass(scene: &Scene, opts: &RenderOptions, max_steps: u32) -> Frame 
     s.march = MarchSettings { max_steps, ..reference_settings(&scene.march) };
     let mut p = Prepared::<f64>::new(&s);
     p.bisect = 48;
+    // Soft shadows as the minimum over the continuous ray: what the fast estimate approximates.
+    p.dense_shadows = true;
     // Every ray marched on the full tree: the reference shares no culling with the fast path.
     p.cull = false;
     let mut frame = Frame::new(opts.width, opts.height);

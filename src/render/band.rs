@@ -145,7 +145,7 @@ impl<T: Real> Band<'_, T> {
     /// The pruning of shadow and occlusion rays, where this band's packets shade with them.
     fn effects_cull(&self) -> Option<&EffectsCull<T>> {
         let p = self.p;
-        p.effects_cull.as_ref().filter(|_| p.cull && self.packets.view == View::Color)
+        p.effects_cull.as_ref().filter(|_| p.cull && matches!(self.packets.view, View::Color | View::Shadows))
     }
 
     /// The box of the hit points of the first `rays` rays of `b`, where culling is on and a

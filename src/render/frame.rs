@@ -13,6 +13,9 @@ pub enum View {
     Steps,
     /// Normals mapped to colour, `(N + 1) / 2`.
     Normals,
+    /// Soft-shadow visibility, grey: each hit point's mean over the lights (white fully lit,
+    /// black hidden from every light or facing away); misses show the background.
+    Shadows,
 }
 
 impl View {
@@ -23,6 +26,7 @@ impl View {
             "depth" => View::Depth,
             "steps" => View::Steps,
             "normals" => View::Normals,
+            "shadows" => View::Shadows,
             _ => return None,
         })
     }

@@ -7,7 +7,7 @@ use super::{Phase, Prepared, Stats, View};
 use crate::compile::{Eval, TileTree};
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
-use crate::shade::{ambient_occlusion, normal, shade_material, soft_shadow};
+use crate::shade::{ambient_occlusion, normal, penumbra_reference, shade_material, soft_shadow};
 use glam::DVec3;
 
 /// What every packet of a band shares, made once per band.
@@ -40,7 +40,7 @@ impl<'a, T: Real> PacketCtx<'a, T> {
             params,
             view,
             origin,
-            normals: (p.needs_normals && view == View::Color) || view == View::Normals,
+            normals: (p.needs_normals && view == View::Color) || matches!(view, View::Normals | View::Shadows),
             background: V3::splat(background),
             background_rgba: u32::from_le_bytes([r, g, b, 255]),
             effects: None,
@@ -110,6 +110,10 @@ pub(crate) fn shade_packet<T: Real>(
                 }
             }
             View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, shown),
+            View::Shadows => {
+                let v = shadow_term(ctx, pos, nrm, hit, stats);
+                V3::select(hit, V3::new(v, v, v), shown)
+            }
             // Greyed once the whole frame is marched: the ramp spans the frame's own depths.
             View::Depth => shown,
             View::Steps => shown,
@@ -222,26 +226,10 @@ fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, st
     // and only on the lanes the light reaches (L·N ≥ 0: the others get no light from it anyway).
     let mut seen = [None::<T>; MAX_SHADOW_LIGHTS];
     let mut shadow = |i: usize, l: &V3<T>| -> T {
-        let Some(k) = lighting.shadows else { return T::one() };
         if let Some(Some(v)) = seen.get(i) {
             return *v;
         }
-        let tree = ctx.effects.and_then(|s| s.per_light.get(i)).unwrap_or(&full);
-        let Some(f) = tree_eval(tree, &p.dist) else { return T::one() };
-        let to_light = V3::<T>::splat(lighting.lights[i].pos) - pos;
-        let start = pos + n * T::splat(2e-3);
-        let mut reach = to_light.length();
-        if let Some(cull) = p.effects_cull.as_ref().filter(|_| p.cull) {
-            // Past the box where the tree is below the shadow slack nothing darkens the ray; the
-            // tile's tree, pruned to the box the rays cross, is below it in a smaller box still.
-            reach = reach.min(cull.reach.exit_lanes(&start, l));
-            if let TileTree::Pruned(v) = tree {
-                reach = reach.min(v.reach.exit_lanes(&start, l));
-            }
-        }
-        let lit = hit & l.dot(n).ge(T::zero());
-        let (v, e) = soft_shadow(f, start, *l, reach, k, lit, p.lipschitz);
-        stats.sdf_evals += e as u64 * lanes;
+        let v = light_visibility(ctx, pos, n, hit, i, l, stats);
         if let Some(slot) = seen.get_mut(i) {
             *slot = Some(v);
         }
@@ -260,4 +248,55 @@ fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, st
         }
     }
     colour
+}
+
+/// Light `i`'s visibility from the hit points `pos` (normals `n`, direction to the light `l`),
+/// by a soft-shadow ray on the lanes the light reaches (1 elsewhere and without shadows).
+fn light_visibility<T: Real>(
+    ctx: &PacketCtx<'_, T>,
+    pos: V3<T>,
+    n: V3<T>,
+    hit: T::Mask,
+    i: usize,
+    l: &V3<T>,
+    stats: &mut Stats,
+) -> T {
+    let p = ctx.p;
+    let lighting = &p.lighting;
+    let Some(k) = lighting.shadows else { return T::one() };
+    let full = TileTree::Full;
+    let tree = ctx.effects.and_then(|s| s.per_light.get(i)).unwrap_or(&full);
+    let Some(f) = tree_eval(tree, &p.dist) else { return T::one() };
+    let to_light = V3::<T>::splat(lighting.lights[i].pos) - pos;
+    let start = pos + n * T::splat(2e-3);
+    let mut reach = to_light.length();
+    if let Some(cull) = p.effects_cull.as_ref().filter(|_| p.cull) {
+        // Past the box where the tree is below the shadow slack nothing darkens the ray; the
+        // tile's tree, pruned to the box the rays cross, is below it in a smaller box still.
+        reach = reach.min(cull.reach.exit_lanes(&start, l));
+        if let TileTree::Pruned(v) = tree {
+            reach = reach.min(v.reach.exit_lanes(&start, l));
+        }
+    }
+    let lit = hit & l.dot(n).ge(T::zero());
+    let (v, e) = if p.dense_shadows {
+        penumbra_reference(f, start, *l, reach, k, lit, p.lipschitz)
+    } else {
+        soft_shadow(f, start, *l, reach, k, lit, p.lipschitz)
+    };
+    stats.sdf_evals += e as u64 * T::LANES as u64;
+    v
+}
+
+/// The shadows view: each hit point's mean visibility over the lights, where a light that does
+/// not reach the surface (L·N < 0) counts as hidden.
+fn shadow_term<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, stats: &mut Stats) -> T {
+    let lights = &ctx.p.lighting.lights;
+    let mut sum = T::zero();
+    for (i, light) in lights.iter().enumerate() {
+        let l = (V3::<T>::splat(light.pos) - pos).normalize_or_zero();
+        let v = light_visibility(ctx, pos, n, hit, i, &l, stats);
+        sum = sum + T::select(l.dot(n).ge(T::zero()), v, T::zero());
+    }
+    sum * T::splat(1.0 / lights.len().max(1) as f64)
 }

@@ -39,6 +39,10 @@ pub struct Prepared<T: Real> {
     pub lighting: Lighting,
     /// Bisection iterations on each hit (the reference renderer's; 0 otherwise).
     pub bisect: u32,
+    /// Whether shadows take the penumbra model over the continuous ray
+    /// ([`penumbra_reference`](crate::shade::penumbra_reference), the reference renderer's)
+    /// rather than the fast estimate.
+    pub dense_shadows: bool,
     /// The same tree for one f32 lane, for packets that hand their last lanes back (SIMD only).
     pub single: Option<Eval<f32>>,
     /// Whether tiles are marched as ray streams (lanes refilled as rays stop) rather than packet
@@ -64,11 +68,14 @@ pub struct Prepared<T: Real> {
 
 /// What shadow and occlusion rays may skip.
 ///
-/// Soft shadows take the smallest `k·d/t` along the ray, with steps clamped to 0.5: wherever
-/// the tree is at least `slack = max(0.5, (longest ray + 0.5)/k)`, a point neither lowers that
-/// minimum below 1 (the visibility is clamped to 1) nor changes a step. So a shadow ray may stop
-/// where it leaves the box holding every point below the slack, and may march a tree without
-/// the children that are above the slack in the box between the tile's hit points and the light.
+/// Soft shadows take the smallest `k·d/t` along the ray, with steps clamped to `max(0.5, t/5)`:
+/// wherever the tree is at least `slack = max(0.5, (longest ray + 0.5)/k)`, a point does not
+/// lower that minimum below 1 (the visibility is clamped to 1), and within `5·slack` of the
+/// start it does not change a step either. So a shadow ray may stop where it leaves the box
+/// holding every point below the slack, and may march a tree without the children that are
+/// above the slack in the box between the tile's hit points and the light. (Further out, where
+/// steps may be longer than the slack, the pruned tree can move later samples, as a neighbouring
+/// ray's would be; it never puts a shadow where the model has none.)
 ///
 /// Occlusion samples lie within [`AO_REACH`](crate::shade::AO_REACH) of a hit point along its normal, where the tree is
 /// within `AO_REACH` plus the hit's own offset of zero (the tree is 1-Lipschitz): below a slack
@@ -183,6 +190,7 @@ impl<T: Real> Prepared<T> {
             origin,
             lighting,
             bisect: 0,
+            dense_shadows: false,
             single: (T::LANES > 1).then(|| compile::<f32>(&tree)),
             stream: T::LANES > 1 && tree.node_count() >= STREAM_MIN_NODES,
             cull: true,
@@ -216,7 +224,7 @@ impl<T: Real> Prepared<T> {
             && scene.default_material == self.scene.default_material
             && scene.sdf == self.scene.sdf;
         if !same {
-            *self = Prepared { bisect: self.bisect, ..Prepared::new(scene) };
+            *self = Prepared { bisect: self.bisect, dense_shadows: self.dense_shadows, ..Prepared::new(scene) };
             return true;
         }
         let mut lighting = scene.lighting.clone();

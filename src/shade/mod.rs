@@ -1,12 +1,16 @@
 //! Shading: normals from the gradient, the article's Phong model, soft shadows and ambient
 //! occlusion — generic over the lane type, run only for lanes that hit.
 
-mod effects;
 mod fog;
 mod normals;
+mod occlusion;
+mod penumbra;
 mod phong;
+mod shadow;
 
-pub use effects::{AO_REACH, ambient_occlusion, soft_shadow};
 pub use fog::Fog;
 pub use normals::normal;
+pub use occlusion::{AO_REACH, ambient_occlusion};
+pub use penumbra::{PENUMBRA_TOLERANCE, penumbra_reference};
 pub use phong::{Light, Lighting, shade_material};
+pub use shadow::soft_shadow;

@@ -96,7 +96,7 @@ pub fn display_available() -> bool {
 /// The key list `H` prints.
 pub const KEYS: &str = "drag: orbit | wheel or +/-: zoom | WASD/QE: move | space: pause | R: reset camera | 1/2/3: scalar/simd/gpu | V: view | [ ]: render scale | P: screenshot | Tab: overlay | H: help | Esc: quit";
 
-const VIEWS: [View; 4] = [View::Color, View::Normals, View::Depth, View::Steps];
+const VIEWS: [View; 5] = [View::Color, View::Normals, View::Depth, View::Steps, View::Shadows];
 
 /// The scene source: watched for changes when it is a file.
 struct Source {

@@ -64,7 +64,7 @@ pub struct RenderArgs {
     /// Worker threads (0 = one per core).
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub threads: usize,
-    /// color, depth, steps, normals, or error (against the f64 reference).
+    /// color, depth, steps, normals, shadows, or error (against the f64 reference).
     #[arg(long, default_value = "color")]
     pub view: String,
     /// Print one JSON object on stdout.

@@ -5,7 +5,7 @@ use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool
 use crate::load_scene;
 use crate::render_cmd::write_png;
 use octomarch::march::MarchSettings;
-use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, sweep};
+use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, shadow_psnr, sweep};
 use octomarch::{Outputs, RenderOptions, render};
 use serde_json::json;
 use std::time::Instant;
@@ -36,6 +36,8 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
     });
     let spin = crate::progress::spinner(&format!("f64 reference of {} at {w}x{h}", a.scene.scene), a.json);
     let reference = all.install(|| render_reference(&scene, &opts));
+    // Soft shadows on their own, against the penumbra over the continuous ray.
+    let shadows = all.install(|| shadow_psnr(&scene, &opts));
     spin.finish_and_clear();
     let e = compare(&frame, &reference);
     if let Some(out) = &a.output {
@@ -50,11 +52,13 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
             "max_abs_err": e.max_abs_err, "ms": ms, "reference_ms": reference.stats.ms,
             "steps_per_ray": frame.stats.steps_per_ray(), "nan_pixels": frame.stats.nan_pixels,
             "reference_exhausted": e.reference_exhausted, "hit_mismatch_resolved": e.hit_mismatch_resolved,
+            "shadow_psnr_db": shadows.map(db),
         });
         println!("{v}");
     }
+    let shadow_note = shadows.map_or(String::new(), |s| format!(", shadows {s:.1} dB"));
     eprintln!(
-        "{} at t={t}: hit mismatch {:.4} % ({} pixels the reference left unresolved), depth rel. RMSE {:.2e}, PSNR {:.1} dB, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
+        "{} at t={t}: hit mismatch {:.4} % ({} pixels the reference left unresolved), depth rel. RMSE {:.2e}, PSNR {:.1} dB{shadow_note}, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
         a.scene.scene,
         e.hit_mismatch * 100.0,
         e.reference_exhausted,

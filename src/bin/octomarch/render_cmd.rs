@@ -63,7 +63,7 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
     let backend = parse_backend(&a.backend)?;
     let error_view = a.view == "error";
     let view = if error_view { Some(View::Color) } else { View::parse(&a.view) }.ok_or_else(|| {
-        Failure::input(format!("--view: expected color, depth, steps, normals or error, got '{}'", a.view))
+        Failure::input(format!("--view: expected color, depth, steps, normals, shadows or error, got '{}'", a.view))
     })?;
     let pool = pool(a.threads)?;
     let scene = load_scene(&a.scene.scene, t)?;

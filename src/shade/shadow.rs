@@ -1,0 +1,124 @@
+//! Soft shadows: the penumbra model, its fast estimate and its dense reference, masked per lane.
+//!
+//! The model: the light's visibility from `p` is `clamp(min k·f(p + l·t)/t, 0, 1)` over the
+//! whole ray `t ∈ [10⁻³, max_t]` towards the light, with `k` the penumbra hardness (Inigo
+//! Quilez's soft shadows). [`soft_shadow`] estimates it from sphere-tracing samples;
+//! [`penumbra_reference`] computes it over the continuous ray to a stated tolerance.
+
+use crate::compile::Eval;
+use crate::lanes::{Real, V3};
+
+/// Most samples a shadow ray takes: enough for a ray leaving a floor at a grazing angle, whose
+/// steps grow only by that angle's sine each, to reach an occluder 40 units away.
+const SHADOW_SAMPLES: f64 = 256.0;
+/// Longest step between two shadow samples near the start.
+const SHADOW_STEP: f64 = 0.5;
+/// Further out the longest step grows with the distance (a fifth of it): penumbrae widen as
+/// `t/k`, so far samples may lie further apart.
+const SHADOW_STEP_GROWTH: f64 = 0.2;
+/// Where shadow rays start along the light direction.
+pub(super) const SHADOW_START: f64 = 1e-3;
+/// A previous-sample distance that no estimate uses (before the first sample, after skips).
+const NO_PREVIOUS: f64 = 1e6;
+
+/// The longest step a shadow sample at `t` may take.
+#[inline]
+fn longest_step<T: Real>(t: T) -> T {
+    T::splat(SHADOW_STEP).max(t * T::splat(SHADOW_STEP_GROWTH))
+}
+
+/// How low the tree may dip between the sample at `t` (distance `d`) and the one `s` before it
+/// (distance `previous`): it is 1-Lipschitz, so at most `d` and `previous` less the distance to
+/// each sample, lowest where those two bounds meet, `y` back from `t` (returned, in `[0, s]`),
+/// at `(d + previous − s)/2`; also returned, the penumbra term `k·bound/(t − y)` there.
+#[inline]
+fn lowest_between<T: Real>(k: T, d: T, previous: T, s: T, t: T) -> (T, T) {
+    let (zero, half) = (T::zero(), T::splat(0.5));
+    let y = ((s + d - previous) * half).clamp(zero, s);
+    (y, k * (d - y).max(previous - (s - y)).max(zero) / (t - y))
+}
+
+/// Visibility in [0, 1] of the light at distance `max_t` along `l` from `p`, with penumbra
+/// hardness `k`: the smallest `k·d/t` over a march towards the light (steps of `d` clamped to
+/// `[10⁻³, max(0.5, t/5)]`, at most 256 samples), with the dips between samples looked at.
+///
+/// Sampling only the sphere-tracing points misses the dips of `k·d/t` between them (deepest
+/// at kinks and thin shapes), which shows as feather-like streaks and contour bands across
+/// penumbrae. Wherever the [lowest the tree can be](lowest_between) between two samples could
+/// put the term below the current result, the tree is also evaluated there, and that true
+/// value counts. (Aaltonen's closest-approach estimate is not used: it is where the surface
+/// could be, not where it is, so it darkens every penumbra; and it is not a bound, so the dips
+/// at kinks escape it.) A lane's look takes the packet's next evaluation in place of its next
+/// sample, so the lanes that need none march on meanwhile.
+///
+/// Samples in open space are skipped without being evaluated where their outcome is already
+/// known. After a sample with distance `d`, the tree is at least `d − s` at `s` further (it is
+/// 1-Lipschitz). Where that bound is at least the longest step, and `k·bound/t` is at or above
+/// the current result, the sample there could neither lower the result, nor call for a look
+/// before it, nor step less than the longest step. Such a sample is stepped over (counted, not
+/// evaluated) when the one after it is skippable too: the last sample before the ray nears a
+/// surface is always evaluated, so the look after it has its true previous distance. The
+/// result is the one every sample evaluated gives; only the evaluations are saved. This needs
+/// the tree to be 1-Lipschitz: `lipschitz` says it is (otherwise every sample is evaluated).
+#[inline]
+pub fn soft_shadow<T: Real>(
+    f: &Eval<T>,
+    p: V3<T>,
+    l: V3<T>,
+    max_t: T,
+    k: f64,
+    active: T::Mask,
+    lipschitz: bool,
+) -> (T, u32) {
+    let k = T::splat(k);
+    let cap = T::splat(SHADOW_SAMPLES);
+    let (zero, one) = (T::zero(), T::one());
+    let mut res = T::one();
+    let mut t = T::splat(SHADOW_START);
+    let (mut previous, mut s) = (T::splat(NO_PREVIOUS), one);
+    let mut taken = T::zero();
+    // Lanes still sampling the ray, and lanes whose next evaluation is a look at `between`.
+    let (mut marching, mut looking, mut between) = (active, T::mask_splat(false), one);
+    let mut evals = 0;
+    // A sample at `t` whose distance is known to be at least `bound` changes nothing ...
+    let skippable = |bound: T, t: T, res: T| bound.ge(longest_step(t)) & (k * bound).ge(res * t * T::splat(1.001));
+    // ... and so does the one after it.
+    let skippable_pair = |bound: T, t: T, res: T| {
+        let longest = longest_step(t);
+        skippable(bound, t, res) & skippable(bound - longest, t + longest, res)
+    };
+    while T::any(marching | looking) {
+        let d = f(&(p + l * T::select(looking, between, t)));
+        evals += 1;
+        res = T::select(looking, res.min(k * d / between), res);
+        let sampled = marching & !looking;
+        let sample = res.min(k * d / t);
+        let (y, dip) = lowest_between(k, d, previous, s, t);
+        looking = sampled & dip.lt(sample) & y.gt(zero) & y.lt(s);
+        between = T::select(looking, t - y, between);
+        res = T::select(sampled, sample, res);
+        let step = d.clamp(T::splat(1e-3), longest_step(t));
+        previous = T::select(sampled, d, previous);
+        s = T::select(sampled, step, s);
+        t = T::select(sampled, t + step, t);
+        taken = taken + T::select(sampled, one, zero);
+        marching = marching & res.gt(T::splat(1e-3)) & t.lt(max_t) & taken.lt(cap);
+        if !lipschitz {
+            continue;
+        }
+        // A margin keeps f32 rounding of the samples from ever deciding a skip. (A lane that
+        // looks next may skip with the result before its look: a higher result skips less.)
+        let mut bound = d - step - T::splat(1e-4) * (one + t);
+        let mut skip = sampled & marching & skippable_pair(bound, t, res);
+        while T::any(skip) {
+            let longest = longest_step(t);
+            t = T::select(skip, t + longest, t);
+            taken = taken + T::select(skip, one, zero);
+            previous = T::select(skip, T::splat(NO_PREVIOUS), previous);
+            bound = bound - longest;
+            marching = marching & !(skip & (t.ge(max_t) | taken.ge(cap)));
+            skip = skip & marching & skippable_pair(bound, t, res);
+        }
+    }
+    (res.clamp(T::zero(), T::one()), evals)
+}
