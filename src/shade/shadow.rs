@@ -1,9 +1,10 @@
-//! Soft shadows: the penumbra model, its fast estimate and its dense reference, masked per lane.
+//! Soft shadows: the penumbra model and its fast estimate, masked per lane.
 //!
 //! The model: the light's visibility from `p` is `clamp(min k·f(p + l·t)/t, 0, 1)` over the
 //! whole ray `t ∈ [10⁻³, max_t]` towards the light, with `k` the penumbra hardness (Inigo
 //! Quilez's soft shadows). [`soft_shadow`] estimates it from sphere-tracing samples;
-//! [`penumbra_reference`] computes it over the continuous ray to a stated tolerance.
+//! [`penumbra_reference`](super::penumbra_reference) computes it over the continuous ray to a
+//! stated tolerance.
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
@@ -18,7 +19,7 @@ const SHADOW_STEP: f64 = 0.5;
 const SHADOW_STEP_GROWTH: f64 = 0.2;
 /// Where shadow rays start along the light direction.
 pub(super) const SHADOW_START: f64 = 1e-3;
-/// A previous-sample distance that no estimate uses (before the first sample, after skips).
+/// A previous-sample distance that calls for no look (before the first sample, after skips).
 const NO_PREVIOUS: f64 = 1e6;
 
 /// The longest step a shadow sample at `t` may take.
@@ -28,8 +29,8 @@ fn longest_step<T: Real>(t: T) -> T {
 }
 
 /// How low the tree may dip between the sample at `t` (distance `d`) and the one `s` before it
-/// (distance `previous`): it is 1-Lipschitz, so at most `d` and `previous` less the distance to
-/// each sample, lowest where those two bounds meet, `y` back from `t` (returned, in `[0, s]`),
+/// (distance `previous`): it is 1-Lipschitz, so at least `d` and `previous` less the distance to
+/// each sample, a bound lowest where those two meet, `y` back from `t` (returned, in `[0, s]`),
 /// at `(d + previous − s)/2`; also returned, the penumbra term `k·bound/(t − y)` there.
 #[inline]
 fn lowest_between<T: Real>(k: T, d: T, previous: T, s: T, t: T) -> (T, T) {
@@ -44,9 +45,9 @@ fn lowest_between<T: Real>(k: T, d: T, previous: T, s: T, t: T) -> (T, T) {
 ///
 /// Sampling only the sphere-tracing points misses the dips of `k·d/t` between them (deepest
 /// at kinks and thin shapes), which shows as feather-like streaks and contour bands across
-/// penumbrae. Wherever the [lowest the tree can be](lowest_between) between two samples could
-/// put the term below the current result, the tree is also evaluated there, and that true
-/// value counts. (Aaltonen's closest-approach estimate is not used: it is where the surface
+/// penumbrae. Wherever the lowest the tree can be between two samples (where the 1-Lipschitz
+/// bounds from both meet) could put the term below the current result, the tree is also
+/// evaluated there, and that true value counts. (Aaltonen's closest-approach estimate is not used: it is where the surface
 /// could be, not where it is, so it darkens every penumbra; and it is not a bound, so the dips
 /// at kinks escape it.) A lane's look takes the packet's next evaluation in place of its next
 /// sample, so the lanes that need none march on meanwhile.
