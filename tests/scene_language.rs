@@ -199,6 +199,33 @@ fn a_hundred_thousand_spheres_built_in_a_loop_render() {
     assert_eq!(frame.stats.nan_pixels, 0);
 }
 
+/// Chains built with `s = s | x` (and `&`) in a loop are flattened as they grow: 20 000
+/// operands stay far within the depth limit (the issue's 1 500 once failed with "scene too
+/// deep") and render the same picture as `union(array)` of the same spheres.
+#[test]
+fn loop_built_chains_of_unions_and_intersections_stay_shallow() {
+    let spheres = "sphere(0.04).translate((i % 200) * 0.1 - 10.0, 0.0, (i / 200) * 0.1 - 5.0)";
+    let chain = scene(&format!(
+        "let s = sphere(0.04); for i in 1..20000 {{ s = s | {spheres}; }}
+         scene(s).camera(vec3(0.0, 4.0, 9.0), vec3(0.0, 0.0, 0.0), 45.0)"
+    ));
+    let array = scene(&format!(
+        "let a = [sphere(0.04)]; for i in 1..20000 {{ a.push({spheres}); }}
+         scene(union(a)).camera(vec3(0.0, 4.0, 9.0), vec3(0.0, 0.0, 0.0), 45.0)"
+    ));
+    assert!(chain.sdf.depth() <= 131, "a chain of 20 000 unions is {} deep", chain.sdf.depth());
+    let flat = |s: &octomarch::Scene| octomarch::sdf::simplify(&s.sdf).node_count();
+    assert_eq!(flat(&chain), flat(&array));
+    let opts = octomarch::RenderOptions::new(64, 36);
+    assert_eq!(octomarch::render(&chain, &opts).rgba, octomarch::render(&array, &opts).rgba);
+    // Intersections too: 5 000 half-spaces that all contain the origin.
+    let cut = scene(
+        "let s = sphere(2.0); for i in 0..5000 { s = s & plane(vec3(0.0, 1.0, 0.0), 1.0 + i * 1e-4); }
+         scene(s)",
+    );
+    assert!(cut.sdf.depth() <= 131, "a chain of 5 000 intersections is {} deep", cut.sdf.depth());
+}
+
 /// The language reference lists every word the engine registers, each with all its forms, and
 /// lists nothing the engine lacks; the README links to it.
 #[test]

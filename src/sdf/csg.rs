@@ -33,6 +33,59 @@ fn push_flat(out: &mut Vec<Sdf>, s: &Sdf, union: bool) {
     }
 }
 
+/// How deep binary unions and intersections may nest before they are flattened where they are
+/// built: loop-built chains stay within the tree depth limit, and flattening a chain of `n`
+/// operands every `CHAIN_DEPTH` steps costs `n²/2·CHAIN_DEPTH` copies of a shared pointer in all
+/// (100 000 spheres: about 4·10⁷).
+pub(crate) const CHAIN_DEPTH: usize = 128;
+
+/// The node `node` (a union if `union`, else an intersection), flattened where nodes of its kind
+/// nest [`CHAIN_DEPTH`] deep in it.
+fn chain(node: Node, union: bool) -> Sdf {
+    let s = Sdf::new(node);
+    if s.depth() <= CHAIN_DEPTH || chain_depth(&s, union) < CHAIN_DEPTH {
+        return s;
+    }
+    let operands = operands(&s, union);
+    Sdf::new(if union { Node::Union(operands) } else { Node::Intersect(operands) })
+}
+
+/// The children of `s` if it is a union (`union`) or an intersection (otherwise).
+fn same_kind(s: &Sdf, union: bool) -> Option<&[Sdf]> {
+    match (s.node(), union) {
+        (Node::Union(c), true) | (Node::Intersect(c), false) => Some(c),
+        _ => None,
+    }
+}
+
+/// How many nodes of its own kind `s` nests along its deepest such path, counted up to
+/// [`CHAIN_DEPTH`] (a walk of at most that many steps).
+fn chain_depth(s: &Sdf, union: bool) -> usize {
+    let (mut depth, mut at) = (0, s);
+    while let Some(children) = same_kind(at, union) {
+        depth += 1;
+        let deepest = children.iter().filter(|c| same_kind(c, union).is_some()).max_by_key(|c| c.depth());
+        match deepest {
+            Some(c) if depth < CHAIN_DEPTH => at = c,
+            _ => break,
+        }
+    }
+    depth
+}
+
+/// The operands of the nested unions (intersections) that `s` is made of, in order; iterative,
+/// so a chain of any length costs no stack.
+fn operands(s: &Sdf, union: bool) -> Vec<Sdf> {
+    let (mut out, mut stack) = (Vec::new(), vec![s.clone()]);
+    while let Some(x) = stack.pop() {
+        match same_kind(&x, union) {
+            Some(children) => stack.extend(children.iter().rev().cloned()),
+            None => out.push(x),
+        }
+    }
+    out
+}
+
 impl Sdf {
     /// Union of any number of shapes (`min`); nested unions are flattened. `None` if empty.
     pub fn union_all(shapes: &[Sdf]) -> Option<Sdf> {
@@ -58,14 +111,16 @@ impl Sdf {
             _ => Some(Sdf::new(Node::Intersect(v))),
         }
     }
-    /// Union with `other` (`min(a, b)`). Binary here, O(1); [`simplify`](super::simplify)
-    /// flattens chains into one n-ary node in a single linear pass.
+    /// Union with `other` (`min(a, b)`). Binary, O(1), except where a chain of unions (a loop's
+    /// `s = s | x`) has grown 128 deep: it is flattened into one n-ary node then,
+    /// so such chains never nest deeper than that ([`simplify`](super::simplify) flattens the
+    /// rest before compiling).
     pub fn union(&self, other: &Sdf) -> Sdf {
-        Sdf::new(Node::Union(vec![self.clone(), other.clone()]))
+        chain(Node::Union(vec![self.clone(), other.clone()]), true)
     }
-    /// Intersection with `other` (`max(a, b)`).
+    /// Intersection with `other` (`max(a, b)`); chains are flattened as for [`Sdf::union`].
     pub fn intersect(&self, other: &Sdf) -> Sdf {
-        Sdf::new(Node::Intersect(vec![self.clone(), other.clone()]))
+        chain(Node::Intersect(vec![self.clone(), other.clone()]), false)
     }
     /// `self` with `other` carved away (`max(a, −b)`).
     pub fn difference(&self, other: &Sdf) -> Sdf {
