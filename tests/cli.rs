@@ -178,6 +178,14 @@ fn bad_input_exits_2_and_writes_nothing() {
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     }
     assert_eq!(std::fs::read(d.join("keep.png")).unwrap(), b"precious");
+    // Negative numbers get octomarch's own words, not the parser's tip to write `-- -1`.
+    for (args, says) in [
+        (&["render", "part1", "--threads", "-1"][..], "whole number of threads"),
+        (&["render", "part1", "--size", "-640x360"], "WIDTHxHEIGHT"),
+    ] {
+        let err = String::from_utf8_lossy(&octomarch(args, &d).stderr).to_string();
+        assert!(err.contains(says) && !err.contains("-- -"), "{args:?}: {err}");
+    }
 }
 
 #[test]

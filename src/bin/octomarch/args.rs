@@ -62,7 +62,7 @@ pub struct RenderArgs {
     #[arg(long, default_value = "simd")]
     pub backend: String,
     /// Worker threads (0 = one per core).
-    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = parse_threads)]
     pub threads: usize,
     /// color, depth, steps, normals, shadows, or error (against the f64 reference).
     #[arg(long, default_value = "color")]
@@ -225,6 +225,11 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), Failure> {
 /// Checks `--time`.
 pub fn check_time(t: f64) -> Result<f64, Failure> {
     if t.is_finite() { Ok(t) } else { Err(Failure::input(format!("--time: expected a finite number, got {t}"))) }
+}
+
+/// Parses `--threads`: a whole number, 0 for one thread per core.
+fn parse_threads(s: &str) -> Result<usize, String> {
+    s.trim().parse::<usize>().map_err(|_| format!("expected a whole number of threads, 0 for one per core, got '{s}'"))
 }
 
 /// Checks `--threads` and builds the pool.
