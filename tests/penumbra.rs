@@ -8,7 +8,7 @@ use common::{Rng, catalogue};
 use octomarch::compile::compile;
 use octomarch::quality::shadow_psnr;
 use octomarch::sdf::simplify;
-use octomarch::shade::{PENUMBRA_TOLERANCE, penumbra_reference, soft_shadow};
+use octomarch::shade::{PENUMBRA_TOLERANCE, ShadowRays, penumbra_reference, soft_shadow};
 use octomarch::{DVec3, RenderOptions, V3, load_scene};
 
 /// The model's minimum by brute force: `k·f/t` every 10⁻⁴ along the ray (an upper bound of
@@ -41,14 +41,22 @@ fn the_reference_and_the_estimate_bracket_the_model_on_every_node_kind() {
             let l = (rng.point(0.7) - p).normalize_or(DVec3::Y);
             let (max_t, k) = (rng.range(1.0, 6.0), [2.0, 8.0, 16.0][(rng.next_u64() % 3) as usize]);
             let want = brute_force(&eval, p, l, max_t, k);
-            let (reference, _) =
-                penumbra_reference(&exact, V3::new(p.x, p.y, p.z), V3::new(l.x, l.y, l.z), max_t, k, true, lipschitz);
+            let exact_rays = ShadowRays {
+                start: V3::new(p.x, p.y, p.z),
+                dir: V3::new(l.x, l.y, l.z),
+                max_t,
+                k,
+                active: true,
+                lipschitz,
+            };
+            let (reference, _) = penumbra_reference(&exact, &exact_rays);
             assert!(
                 reference <= want + PENUMBRA_TOLERANCE + 1e-9,
                 "{name}: the reference {reference} is above the model's minimum {want} by more than the tolerance (p {p}, l {l}, k {k})"
             );
             let v = |d: DVec3| V3::new(d.x as f32, d.y as f32, d.z as f32);
-            let (estimate, _) = soft_shadow(&fast, v(p), v(l), max_t as f32, k, true, lipschitz);
+            let fast_rays = ShadowRays { start: v(p), dir: v(l), max_t: max_t as f32, k, active: true, lipschitz };
+            let (estimate, _) = soft_shadow(&fast, &fast_rays);
             // Every sample the estimate takes is a true value of the model (f32 rounding aside).
             if (estimate as f64) < reference - PENUMBRA_TOLERANCE - 1e-3 {
                 darker_than_model += 1;

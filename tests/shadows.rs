@@ -7,7 +7,7 @@ mod common;
 use common::{Rng, catalogue};
 use octomarch::compile::{Eval, compile};
 use octomarch::sdf::simplify;
-use octomarch::shade::soft_shadow;
+use octomarch::shade::{ShadowRays, soft_shadow};
 use octomarch::{DVec3, Real, SimdLanes, V3};
 
 /// The soft shadow with every sample evaluated, masked per lane, written out again as the
@@ -68,7 +68,8 @@ fn skipped_samples_change_no_visibility_in_one_lane() {
             let start = V3::new(p.x as f32, p.y as f32, p.z as f32);
             let dir = V3::new(l.x as f32, l.y as f32, l.z as f32);
             let (want, e0) = plain_shadow(&f, start, dir, max_t, k as f64, true);
-            let (got, e1) = soft_shadow(&f, start, dir, max_t, k as f64, true, tree.lipschitz() <= 1.0);
+            let rays = ShadowRays { start, dir, max_t, k: k as f64, active: true, lipschitz: tree.lipschitz() <= 1.0 };
+            let (got, e1) = soft_shadow(&f, &rays);
             assert_eq!(got.to_bits(), want.to_bits(), "{name}: p {p}, l {l}, max_t {max_t}, k {k}: {got} != {want}");
             assert!(e1 <= e0, "{name}: the skipping evaluated more ({e1} > {e0})");
             plain_evals += e0 as u64;
@@ -94,7 +95,8 @@ fn skipped_samples_change_no_visibility_in_packets() {
             let start = V3::<SimdLanes>::from_lanes(|i| chunk[i].0);
             let dir = V3::<SimdLanes>::from_lanes(|i| chunk[i].1);
             let max_t = SimdLanes::from_lanes(|i| chunk[i].2 as f64);
-            let (got, e1) = soft_shadow(&wide, start, dir, max_t, k as f64, active, tree.lipschitz() <= 1.0);
+            let rays = ShadowRays { start, dir, max_t, k: k as f64, active, lipschitz: tree.lipschitz() <= 1.0 };
+            let (got, e1) = soft_shadow(&wide, &rays);
             let (want, e0) = plain_shadow(&wide, start, dir, max_t, k as f64, active);
             // A packet may look between samples in a round where the plain loop's lanes do not
             // (its lanes skip apart), so only the totals are compared.

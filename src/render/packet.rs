@@ -7,7 +7,7 @@ use super::{Phase, Prepared, Stats, View};
 use crate::compile::{Eval, TileTree};
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
-use crate::shade::{ambient_occlusion, normal, penumbra_reference, shade_material, soft_shadow};
+use crate::shade::{ShadowRays, ambient_occlusion, normal, penumbra_reference, shade_material, soft_shadow};
 use glam::DVec3;
 
 /// What every packet of a band shares, made once per band.
@@ -278,12 +278,9 @@ fn light_visibility<T: Real>(
             reach = reach.min(v.reach.exit_lanes(&start, l));
         }
     }
-    let lit = hit & l.dot(n).ge(T::zero());
-    let (v, e) = if p.dense_shadows {
-        penumbra_reference(f, start, *l, reach, k, lit, p.lipschitz)
-    } else {
-        soft_shadow(f, start, *l, reach, k, lit, p.lipschitz)
-    };
+    let rays =
+        ShadowRays { start, dir: *l, max_t: reach, k, active: hit & l.dot(n).ge(T::zero()), lipschitz: p.lipschitz };
+    let (v, e) = if p.dense_shadows { penumbra_reference(f, &rays) } else { soft_shadow(f, &rays) };
     stats.sdf_evals += e as u64 * T::LANES as u64;
     v
 }

@@ -13,4 +13,4 @@ pub use normals::normal;
 pub use occlusion::{AO_REACH, ambient_occlusion};
 pub use penumbra::{PENUMBRA_TOLERANCE, penumbra_reference};
 pub use phong::{Light, Lighting, shade_material};
-pub use shadow::soft_shadow;
+pub use shadow::{ShadowRays, soft_shadow};

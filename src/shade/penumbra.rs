@@ -1,7 +1,7 @@
 //! The penumbra model over the continuous ray, for the reference renderer: what
 //! [`soft_shadow`](super::soft_shadow) estimates from samples, computed to a stated tolerance.
 
-use super::shadow::SHADOW_START;
+use super::shadow::{SHADOW_START, ShadowRays};
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
 
@@ -13,9 +13,9 @@ const PENUMBRA_SAMPLES: u32 = 1 << 20;
 /// Subdivisions of one step at most (a step then splits into pieces 2⁻²⁴ of its length).
 const PENUMBRA_DEPTH: u32 = 24;
 
-/// Visibility within [`PENUMBRA_TOLERANCE`] of `clamp(min k·f(p + l·t)/t, 0, 1)` over
-/// `t ∈ [10⁻³, max_t]`, per active lane (1 elsewhere), and the evaluations taken by the lane
-/// that took most. The tree is taken to be 1-Lipschitz; `lipschitz` false (repetitions of
+/// Visibility within [`PENUMBRA_TOLERANCE`] of `clamp(min k·f(start + dir·t)/t, 0, 1)` over
+/// `t ∈ [10⁻³, max_t]` for each of `rays`, per active lane (1 elsewhere), and the evaluations
+/// taken by the lane that took most. The tree is taken to be 1-Lipschitz; `lipschitz` false (repetitions of
 /// bounds, which may jump at cell walls) takes a bound of 2 as a margin.
 ///
 /// Between two samples at `a` and `b` the tree is at least `(f(a) + f(b) − L·(b − a))/2` (the
@@ -26,15 +26,8 @@ const PENUMBRA_DEPTH: u32 = 24;
 /// minimum less the tolerance, the step is halved, recursively, until it does not. So no dip
 /// between samples escapes by more than the tolerance, kinks included. A ray stops once its
 /// visibility is within the tolerance of 0, at `max_t`, or after 2²⁰ evaluations.
-pub fn penumbra_reference<T: Real>(
-    f: &Eval<T>,
-    p: V3<T>,
-    l: V3<T>,
-    max_t: T,
-    k: f64,
-    active: T::Mask,
-    lipschitz: bool,
-) -> (T, u32) {
+pub fn penumbra_reference<T: Real>(f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
+    let &ShadowRays { start: p, dir: l, max_t, k, active, lipschitz } = rays;
     let bits = T::bitmask(active);
     let mut most = 0;
     let res = T::from_lanes(|i| {

@@ -39,8 +39,27 @@ fn lowest_between<T: Real>(k: T, d: T, previous: T, s: T, t: T) -> (T, T) {
     (y, k * (d - y).max(previous - (s - y)).max(zero) / (t - y))
 }
 
-/// Visibility in [0, 1] of the light at distance `max_t` along `l` from `p`, with penumbra
-/// hardness `k`: the smallest `k·d/t` over a march towards the light (steps of `d` clamped to
+/// Shadow rays, one a lane, towards a light: what [`soft_shadow`] estimates and
+/// [`penumbra_reference`](super::penumbra_reference) computes for the reference.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowRays<T: Real> {
+    /// Where the rays start (just off the surface).
+    pub start: V3<T>,
+    /// Unit directions towards the light.
+    pub dir: V3<T>,
+    /// How far each ray goes: to its light, or to where nothing can darken it any more.
+    pub max_t: T,
+    /// Penumbra hardness (the scene's `.shadows(k)`).
+    pub k: f64,
+    /// The lanes that march (the others keep visibility 1).
+    pub active: T::Mask,
+    /// Whether the tree is 1-Lipschitz, which the open-space skips and the reference's step
+    /// bound rely on.
+    pub lipschitz: bool,
+}
+
+/// Visibility in [0, 1] of the light along each of `rays` (from `start` along `dir` up to
+/// `max_t`, penumbra hardness `k`): the smallest `k·d/t` over a march towards the light (steps of `d` clamped to
 /// `[10⁻³, max(0.5, t/5)]`, at most 256 samples), with the dips between samples looked at.
 ///
 /// Sampling only the sphere-tracing points misses the dips of `k·d/t` between them (deepest
@@ -62,15 +81,8 @@ fn lowest_between<T: Real>(k: T, d: T, previous: T, s: T, t: T) -> (T, T) {
 /// result is the one every sample evaluated gives; only the evaluations are saved. This needs
 /// the tree to be 1-Lipschitz: `lipschitz` says it is (otherwise every sample is evaluated).
 #[inline]
-pub fn soft_shadow<T: Real>(
-    f: &Eval<T>,
-    p: V3<T>,
-    l: V3<T>,
-    max_t: T,
-    k: f64,
-    active: T::Mask,
-    lipschitz: bool,
-) -> (T, u32) {
+pub fn soft_shadow<T: Real>(f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
+    let &ShadowRays { start: p, dir: l, max_t, k, active, lipschitz } = rays;
     let k = T::splat(k);
     let cap = T::splat(SHADOW_SAMPLES);
     let (zero, one) = (T::zero(), T::one());
