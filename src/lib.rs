@@ -24,6 +24,8 @@
 //! compile time, and without AVX an `f32x8` runs as two SSE halves (and without AVX-512 the SIMD
 //! backend uses `f32x8`).
 
+#![warn(missing_docs)]
+
 mod camera;
 pub mod compile;
 mod font;

@@ -30,9 +30,23 @@ pub enum Material {
     /// Flat colour, no lighting (the article's Part 1).
     Unlit(DVec3),
     /// The article's Phong model: ambient `ka`, diffuse `kd`, specular `ks`, exponent `shininess`.
-    Phong { ka: DVec3, kd: DVec3, ks: DVec3, shininess: f64 },
+    Phong {
+        /// Ambient reflectance, per channel.
+        ka: DVec3,
+        /// Diffuse reflectance (the surface's colour), per channel.
+        kd: DVec3,
+        /// Specular reflectance, per channel.
+        ks: DVec3,
+        /// Specular exponent.
+        shininess: f64,
+    },
     /// Phong with `ka = kd = (N + 1) / 2` (the article's Part 6).
-    NormalPhong { ks: DVec3, shininess: f64 },
+    NormalPhong {
+        /// Specular reflectance, per channel.
+        ks: DVec3,
+        /// Specular exponent.
+        shininess: f64,
+    },
 }
 
 impl Material {

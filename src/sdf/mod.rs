@@ -50,26 +50,70 @@ pub struct Sdf {
 /// (cylinder, cone, torus) stand along it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Primitive {
-    /// Sphere of radius `r` at the origin.
-    Sphere { r: f64 },
-    /// Axis-aligned box with half extents `half`.
-    Box { half: DVec3 },
-    /// Box with half extents `half` whose edges are rounded with radius `r` (outer size stays `half`).
-    RoundBox { half: DVec3, r: f64 },
-    /// Capped cylinder along +Y: radius `r`, half height `half_h`.
-    Cylinder { r: f64, half_h: f64 },
-    /// Segment `a`–`b` swept by a ball of radius `r`.
-    Capsule { a: DVec3, b: DVec3, r: f64 },
-    /// Torus in the XZ plane: ring radius `major`, tube radius `minor`.
-    Torus { major: f64, minor: f64 },
-    /// Half-space `dot(p, normal) <= offset` (`normal` is unit length).
-    Plane { normal: DVec3, offset: f64 },
+    /// Sphere at the origin.
+    Sphere {
+        /// Radius.
+        r: f64,
+    },
+    /// Axis-aligned box.
+    Box {
+        /// Half extents.
+        half: DVec3,
+    },
+    /// Box whose edges are rounded (outer size stays `half`).
+    RoundBox {
+        /// Half extents of the whole box.
+        half: DVec3,
+        /// Radius of the rounded edges.
+        r: f64,
+    },
+    /// Capped cylinder along +Y.
+    Cylinder {
+        /// Radius.
+        r: f64,
+        /// Half height.
+        half_h: f64,
+    },
+    /// A segment swept by a ball.
+    Capsule {
+        /// One end of the segment.
+        a: DVec3,
+        /// The other end.
+        b: DVec3,
+        /// Radius of the ball.
+        r: f64,
+    },
+    /// Torus in the XZ plane.
+    Torus {
+        /// Ring radius (centre to tube centre).
+        major: f64,
+        /// Tube radius.
+        minor: f64,
+    },
+    /// Half-space `dot(p, normal) <= offset`.
+    Plane {
+        /// Outward normal, unit length.
+        normal: DVec3,
+        /// Offset of the boundary along the normal.
+        offset: f64,
+    },
     /// Regular octahedron `|x| + |y| + |z| <= s`.
-    Octahedron { s: f64 },
-    /// Ellipsoid with semi-axes `radii` (a bound, not exact).
-    Ellipsoid { radii: DVec3 },
-    /// Capped cone, apex at (0, height, 0), base disc on y = 0; `angle` is the half angle at the apex.
-    Cone { angle: f64, height: f64 },
+    Octahedron {
+        /// Distance from the centre to each vertex.
+        s: f64,
+    },
+    /// Ellipsoid (its function is a bound, not exact).
+    Ellipsoid {
+        /// Semi-axes.
+        radii: DVec3,
+    },
+    /// Capped cone, apex at (0, height, 0), base disc on y = 0.
+    Cone {
+        /// Half angle at the apex, radians.
+        angle: f64,
+        /// Height from base to apex.
+        height: f64,
+    },
 }
 
 /// One node of the tree.
@@ -83,28 +127,89 @@ pub enum Node {
     Intersect(Vec<Sdf>),
     /// `max(a, −b)`: `a` with `b` carved away.
     Difference(Sdf, Sdf),
-    /// Polynomial smooth blend of two shapes with radius `k > 0`.
-    Smooth { blend: Blend, a: Sdf, b: Sdf, k: f64 },
-    /// Rigid motion: the shape is rotated by `rot` then moved by `offset`.
-    Rigid { child: Sdf, rot: DMat3, offset: DVec3 },
-    /// Uniform scale by `s` with the article's correction `f(p / s)·s`.
-    Scale { child: Sdf, s: f64 },
+    /// Polynomial smooth blend of two shapes.
+    Smooth {
+        /// Which blend.
+        blend: Blend,
+        /// The first shape.
+        a: Sdf,
+        /// The second shape (the one carved away, for a smooth difference).
+        b: Sdf,
+        /// Blend radius, `> 0`.
+        k: f64,
+    },
+    /// Rigid motion: the shape is rotated by `rot`, then moved by `offset`.
+    Rigid {
+        /// The shape moved.
+        child: Sdf,
+        /// Rotation.
+        rot: DMat3,
+        /// Translation, after the rotation.
+        offset: DVec3,
+    },
+    /// Uniform scale with the article's correction `f(p / s)·s`.
+    Scale {
+        /// The shape scaled.
+        child: Sdf,
+        /// Scale factor, `> 0`.
+        s: f64,
+    },
     /// Non-uniform scale with the min-factor correction `f(p / s)·min(s)`.
-    ScaleXyz { child: Sdf, s: DVec3 },
-    /// Infinite repetition with the given period per axis (0 = not repeated on that axis).
-    Repeat { child: Sdf, period: DVec3 },
+    ScaleXyz {
+        /// The shape scaled.
+        child: Sdf,
+        /// Scale factor per axis, each `> 0`.
+        s: DVec3,
+    },
+    /// Infinite repetition.
+    Repeat {
+        /// The shape repeated (it must fit in its cell).
+        child: Sdf,
+        /// Period per axis (0 = not repeated on that axis).
+        period: DVec3,
+    },
     /// Mirror: the positive side of each chosen axis is reflected onto the negative side.
-    Mirror { child: Sdf, axes: [bool; 3] },
+    Mirror {
+        /// The shape mirrored.
+        child: Sdf,
+        /// Which axes (x, y, z) are mirrored.
+        axes: [bool; 3],
+    },
     /// Rounding: `f − r` (grows the shape by `r`).
-    Round { child: Sdf, r: f64 },
+    Round {
+        /// The shape rounded.
+        child: Sdf,
+        /// Rounding radius.
+        r: f64,
+    },
     /// Onion shell: `|f| − thickness`.
-    Shell { child: Sdf, thickness: f64 },
-    /// Twist about +Y: `k` radians per unit of height.
-    Twist { child: Sdf, k: f64 },
-    /// Bend about +Z: `k` radians per unit along X.
-    Bend { child: Sdf, k: f64 },
+    Shell {
+        /// The shape hollowed.
+        child: Sdf,
+        /// Half the shell's thickness.
+        thickness: f64,
+    },
+    /// Twist about +Y.
+    Twist {
+        /// The shape twisted.
+        child: Sdf,
+        /// Radians per unit of height.
+        k: f64,
+    },
+    /// Bend about +Z.
+    Bend {
+        /// The shape bent.
+        child: Sdf,
+        /// Radians per unit along X.
+        k: f64,
+    },
     /// Assigns a material to everything below.
-    Material { child: Sdf, material: Material },
+    Material {
+        /// The shape coloured.
+        child: Sdf,
+        /// Its material.
+        material: Material,
+    },
 }
 
 /// Trees are equal when they have the same shape and numbers; shared subtrees compare by
