@@ -102,6 +102,7 @@ const GLYPHS: [[u8; 7]; 95] = [
 /// Glyph cell width in font pixels (5 wide plus 1 of spacing).
 pub const ADVANCE: usize = 6;
 /// Line height in font pixels.
+#[cfg(feature = "window")]
 pub const LINE: usize = 9;
 
 /// A 0RGB pixel buffer to draw on.
@@ -137,6 +138,7 @@ impl Canvas<'_> {
     }
 
     /// Darkens a rectangle (the overlay's backdrop) so text stays readable on any scene.
+    #[cfg(feature = "window")]
     pub fn shade(&mut self, x: usize, y: usize, w: usize, h: usize) {
         for py in y..(y + h).min(self.height) {
             for px in x..(x + w).min(self.width) {

@@ -29,6 +29,7 @@
 mod camera;
 pub mod compile;
 mod font;
+#[cfg(feature = "fuzzing")]
 pub mod fuzzing;
 mod lanes;
 pub mod march;
@@ -37,12 +38,15 @@ pub mod render;
 pub mod scene;
 pub mod sdf;
 pub mod shade;
+#[cfg(feature = "window")]
 pub mod window;
 
 pub use camera::{Camera, LaneRays, RayGen, article_fov_y};
 pub use lanes::{MAX_LANES, Pair, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, simd_level};
 pub use render::{Backend, Frame, Outputs, Phase, RenderOptions, Stats, View, render, render_into};
-pub use scene::{Scene, ScriptError, load_scene, run_script};
+pub use scene::Scene;
+#[cfg(feature = "script")]
+pub use scene::{ScriptError, load_scene, run_script};
 pub use sdf::{
     Material, Sdf, SdfError, box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere,
     torus,

@@ -8,7 +8,8 @@ use crate::sdf::{Aabb, Node, Sdf, simplify};
 use glam::DVec3;
 
 /// Findings for one node.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct NodeFindings {
     /// Path from the root, e.g. `transform/union[1]/difference[0]/intersect[1]/sphere`.
     pub path: String,
@@ -23,7 +24,8 @@ pub struct NodeFindings {
 }
 
 /// The whole check.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct CheckReport {
     /// Points sampled over all nodes.
     pub samples: usize,

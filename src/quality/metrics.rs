@@ -4,7 +4,8 @@ use super::reference::REFERENCE_MAX_STEPS;
 use crate::render::Frame;
 
 /// How far a frame is from the reference.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ErrorReport {
     /// Fraction of pixels hit in one frame and missed in the other.
     pub hit_mismatch: f64,

@@ -5,7 +5,7 @@
 use super::metrics::{ErrorReport, compare};
 use super::reference::render_reference;
 use crate::lanes::SimdLanes;
-use crate::march::{EpsilonMode, MarchSettings, NormalMode, SettingValue, StepCap};
+use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::Scene;
 use std::time::Instant;
@@ -23,30 +23,6 @@ pub struct ParetoPoint {
     pub error: ErrorReport,
     /// On the Pareto front of (ms ↓, PSNR ↑, hit mismatch ↓).
     pub on_front: bool,
-}
-
-impl ParetoPoint {
-    /// The settings as a JSON object (the scene language's `march` keys).
-    pub fn settings_json(&self) -> serde_json::Value {
-        settings_json(&self.settings)
-    }
-}
-
-/// March settings as a JSON object with the scene language's keys (the distance range left out:
-/// the sweep keeps the scene's).
-pub fn settings_json(s: &MarchSettings) -> serde_json::Value {
-    let mut m = serde_json::Map::new();
-    for key in MarchSettings::KEYS.iter().filter(|k| !matches!(**k, "min_dist" | "max_dist")) {
-        let v = match s.get(key) {
-            Some(SettingValue::Number(n)) if *key == "max_steps" => serde_json::json!(n as u32),
-            Some(SettingValue::Number(n)) => serde_json::json!(n),
-            Some(SettingValue::Text(t)) => serde_json::json!(t),
-            Some(SettingValue::Flag(b)) => serde_json::json!(b),
-            None => continue,
-        };
-        m.insert(key.to_string(), v);
-    }
-    serde_json::Value::Object(m)
 }
 
 /// The sweep: ε on an absolute and a pixel ladder, ω ∈ {1, 1.2, 1.4, 1.6}, three step caps,

@@ -1,14 +1,20 @@
 //! Scenes: a tree plus camera, lights, background, materials and march settings — and the Rhai
 //! scene language that builds them from untrusted scripts.
 
+#[cfg(feature = "script")]
 mod builtin;
+#[cfg(feature = "script")]
 mod script;
+#[cfg(feature = "script")]
 mod vocabulary;
 
+#[cfg(feature = "script")]
 pub use builtin::{BUILTIN_SCENES, builtin_source};
+#[cfg(feature = "script")]
 pub use script::{
     SceneScript, ScriptError, ScriptLimits, load_scene, load_script, registered_words, run_script, scene_source,
 };
+#[cfg(feature = "script")]
 pub use vocabulary::{Receiver, WORDS, Word, suggestion};
 
 use crate::camera::Camera;

@@ -4,7 +4,7 @@ use crate::Failure;
 use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool};
 use crate::load_scene;
 use crate::render_cmd::write_png;
-use octomarch::march::MarchSettings;
+use octomarch::march::{MarchSettings, SettingValue};
 use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, shadow_psnr, sweep};
 use octomarch::{Outputs, RenderOptions, render};
 use serde_json::json;
@@ -99,7 +99,7 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
         "epsilon_mode,epsilon,omega,max_steps,normals,step_cap,refine,bounds,cone,ms,steps_per_ray,psnr_db,hit_mismatch,depth_rel_rmse,max_abs_err,on_front,is_article,is_default\n",
     );
     for p in &points {
-        let s = p.settings_json();
+        let s = settings_json(&p.settings);
         csv += &format!(
             "{},{},{},{},{},{},{},{},{},{:.4},{:.3},{:.3},{:.6},{:.3e},{:.4},{},{},{}\n",
             s["epsilon_mode"].as_str().unwrap_or(""),
@@ -138,7 +138,7 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
             p.ms,
             p.error.psnr_db,
             p.error.hit_mismatch * 100.0,
-            p.settings_json()
+            settings_json(&p.settings)
         );
     }
     for (name, s) in [("article", &article), ("default", &default)] {
@@ -153,7 +153,7 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
     }
     if a.json {
         let row = |p: &octomarch::quality::ParetoPoint| {
-            json!({"settings": p.settings_json(), "ms": p.ms, "psnr_db": db(p.error.psnr_db),
+            json!({"settings": settings_json(&p.settings), "ms": p.ms, "psnr_db": db(p.error.psnr_db),
                    "hit_mismatch": p.error.hit_mismatch, "depth_rel_rmse": p.error.depth_rel_rmse,
                    "steps_per_ray": p.steps_per_ray})
         };
@@ -203,4 +203,21 @@ pub fn check(a: CheckArgs) -> Result<(), Failure> {
         return Err(Failure::runtime(format!("{}: {} NaN, {} overestimations", a.scene, r.nan, r.overestimations)));
     }
     Ok(())
+}
+
+/// March settings as a JSON object with the scene language's keys (the distance range left out:
+/// the sweep keeps the scene's).
+fn settings_json(s: &MarchSettings) -> serde_json::Value {
+    let mut m = serde_json::Map::new();
+    for key in MarchSettings::KEYS.iter().filter(|k| !matches!(**k, "min_dist" | "max_dist")) {
+        let v = match s.get(key) {
+            Some(SettingValue::Number(n)) if *key == "max_steps" => json!(n as u32),
+            Some(SettingValue::Number(n)) => json!(n),
+            Some(SettingValue::Text(t)) => json!(t),
+            Some(SettingValue::Flag(b)) => json!(b),
+            None => continue,
+        };
+        m.insert(key.to_string(), v);
+    }
+    serde_json::Value::Object(m)
 }
