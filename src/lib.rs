@@ -20,6 +20,9 @@
 //! # Ok(()) }
 //! ```
 //!
+//! The core needs no optional feature; `script` (the Rhai scene language and the built-in
+//! scenes), `window`, `serde`, `cli` (the binary) and `fuzzing` add the rest (see the README).
+//!
 //! Build with `-C target-cpu=native` (see the README): `wide` picks its SIMD instructions at
 //! compile time, and without AVX an `f32x8` runs as two SSE halves (and without AVX-512 the SIMD
 //! backend uses `f32x8`).
