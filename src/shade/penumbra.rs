@@ -15,8 +15,8 @@ const PENUMBRA_DEPTH: u32 = 24;
 
 /// Visibility within [`PENUMBRA_TOLERANCE`] of `clamp(min k·f(start + dir·t)/t, 0, 1)` over
 /// `t ∈ [10⁻³, max_t]` for each of `rays`, per active lane (1 elsewhere), and the evaluations
-/// taken by the lane that took most. The tree is taken to be 1-Lipschitz; `lipschitz` false (repetitions of
-/// bounds, which may jump at cell walls) takes a bound of 2 as a margin.
+/// taken by the lane that took most. The tree is taken to be 1-Lipschitz; `lipschitz` false
+/// (repetitions of bounds, which may jump at cell walls) takes a bound of 2 as a margin.
 ///
 /// Between two samples at `a` and `b` the tree is at least `(f(a) + f(b) − L·(b − a))/2` (the
 /// two Lipschitz cones meet there), so `k·f/t` is at least `k` times that over `b`. The ray

@@ -59,16 +59,17 @@ pub struct ShadowRays<T: Real> {
 }
 
 /// Visibility in [0, 1] of the light along each of `rays` (from `start` along `dir` up to
-/// `max_t`, penumbra hardness `k`): the smallest `k·d/t` over a march towards the light (steps of `d` clamped to
-/// `[10⁻³, max(0.5, t/5)]`, at most 256 samples), with the dips between samples looked at.
+/// `max_t`, penumbra hardness `k`): the smallest `k·d/t` over a march towards the light (steps
+/// of `d` clamped to `[10⁻³, max(0.5, t/5)]`, at most 256 samples), with the dips between
+/// samples looked at.
 ///
 /// Sampling only the sphere-tracing points misses the dips of `k·d/t` between them (deepest
 /// at kinks and thin shapes), which shows as feather-like streaks and contour bands across
 /// penumbrae. Wherever the lowest the tree can be between two samples (where the 1-Lipschitz
 /// bounds from both meet) could put the term below the current result, the tree is also
-/// evaluated there, and that true value counts. (Aaltonen's closest-approach estimate is not used: it is where the surface
-/// could be, not where it is, so it darkens every penumbra; and it is not a bound, so the dips
-/// at kinks escape it.) A lane's look takes the packet's next evaluation in place of its next
+/// evaluated there, and that true value counts. (Aaltonen's closest-approach estimate is not
+/// used: it is where the surface could be, not where it is, so it darkens every penumbra; and
+/// it is not a bound, so the dips at kinks escape it.) A lane's look takes the packet's next evaluation in place of its next
 /// sample, so the lanes that need none march on meanwhile.
 ///
 /// Samples in open space are skipped without being evaluated where their outcome is already
