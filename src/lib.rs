@@ -21,7 +21,8 @@
 //! ```
 //!
 //! The core needs no optional feature; `script` (the Rhai scene language and the built-in
-//! scenes), `window`, `serde`, `cli` (the binary) and `fuzzing` add the rest (see the README).
+//! scenes), `window`, `plot`, `serde`, `cli` (the binary) and `fuzzing` add the rest (see the
+//! README).
 //!
 //! Build with `-C target-cpu=native` (see the README): `wide` picks its SIMD instructions at
 //! compile time, and without AVX an `f32x8` runs as two SSE halves (and without AVX-512 the SIMD
@@ -31,7 +32,6 @@
 
 mod camera;
 pub mod compile;
-mod font;
 #[cfg(feature = "fuzzing")]
 pub mod fuzzing;
 mod lanes;

@@ -5,6 +5,7 @@ mod check;
 mod metrics;
 mod pareto;
 mod penumbra;
+#[cfg(feature = "plot")]
 mod plot;
 mod reference;
 
@@ -12,5 +13,6 @@ pub use check::{CheckReport, NodeFindings, check};
 pub use metrics::{ErrorReport, compare, error_image};
 pub use pareto::{ParetoPoint, pareto_front, settings_grid, sweep};
 pub use penumbra::shadow_psnr;
+#[cfg(feature = "plot")]
 pub use plot::plot_pareto;
 pub use reference::{REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, reference_settings, render_reference};

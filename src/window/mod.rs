@@ -3,14 +3,15 @@
 //! a headless mode (`frames`, `screenshot`) for tests and benchmarks.
 
 mod orbit;
+mod overlay;
 
 pub use orbit::Orbit;
 
-use crate::font;
 use crate::lanes::SimdLanes;
 use crate::render::{Backend, Frame, Prepared, RenderOptions, View};
 use crate::scene::{Scene, SceneScript, ScriptError, load_script};
 use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
+use overlay::Overlay;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
@@ -505,12 +506,11 @@ fn hud_text(name: &str, v: &Viewer, frame: &Frame, gap: Option<f64>) -> Vec<Stri
 
 fn draw_overlay(buf: &mut [u32], ww: usize, wh: usize, lines: &[String], v: &Viewer) {
     let scale = if wh >= 600 { 2 } else { 1 };
-    let longest = lines.iter().map(|l| l.len()).max().unwrap_or(0);
-    let (w, h) = (longest * font::ADVANCE * scale + 8, lines.len() * font::LINE * scale + 8);
-    let mut canvas = font::Canvas { buf, width: ww, height: wh };
-    canvas.shade(0, 0, w, h);
+    let mut canvas = Overlay { buf, width: ww, height: wh, scale };
+    let longest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    canvas.darken(longest * overlay::ADVANCE * scale + 8, lines.len() * overlay::LINE * scale + 8);
     for (i, line) in lines.iter().enumerate() {
         let colour = if v.error.is_some() && line.starts_with("ERROR") { 0x00ff_6060 } else { 0x00ff_ffff };
-        canvas.text(4, 4 + i * font::LINE * scale, scale, line, colour);
+        canvas.text(4, 4 + i * overlay::LINE * scale, line, colour);
     }
 }
