@@ -14,6 +14,10 @@ const FRONT: RGBColor = RGBColor(224, 32, 32);
 const ARTICLE: RGBColor = RGBColor(32, 64, 255);
 const DEFAULTS: RGBColor = RGBColor(0, 176, 0);
 
+/// One kind of mark: its legend label, which points it marks, its dot radius, its legend radius
+/// and its style.
+type Mark<'a> = (&'a str, &'a dyn Fn(&ParetoPoint) -> bool, i32, i32, ShapeStyle);
+
 /// Registers DejaVu Sans as plotters' sans-serif face, once per process.
 fn register_font() -> Result<(), String> {
     static REGISTERED: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
@@ -69,38 +73,25 @@ fn draw(
         chart
             .configure_mesh()
             .x_desc("ms per frame (log scale)")
+            .x_label_formatter(&|v| tick(*v))
             .y_desc(y_desc)
             .label_style((FONT, 15))
             .axis_desc_style((FONT, 16))
             .draw()?;
         let y = |p: &ParetoPoint| if psnr { db(p) } else { p.error.hit_mismatch * 100.0 };
         let at = |p: &ParetoPoint| (p.ms.max(1e-3), y(p));
-        chart
-            .draw_series(points.iter().filter(|p| !p.on_front).map(|p| Circle::new(at(p), 2, GREY.filled())))?
-            .label("settings swept")
-            .legend(|(x, y)| Circle::new((x, y), 3, GREY.filled()));
-        chart
-            .draw_series(points.iter().filter(|p| p.on_front).map(|p| Circle::new(at(p), 3, FRONT.filled())))?
-            .label("Pareto front")
-            .legend(|(x, y)| Circle::new((x, y), 3, FRONT.filled()));
-        chart
-            .draw_series(
-                points
-                    .iter()
-                    .filter(|p| p.settings == *article)
-                    .map(|p| Circle::new(at(p), 8, ARTICLE.stroke_width(2))),
-            )?
-            .label("the article's settings")
-            .legend(|(x, y)| Circle::new((x, y), 6, ARTICLE.stroke_width(2)));
-        chart
-            .draw_series(
-                points
-                    .iter()
-                    .filter(|p| p.settings == *default)
-                    .map(|p| Circle::new(at(p), 10, DEFAULTS.stroke_width(2))),
-            )?
-            .label("octomarch's defaults")
-            .legend(|(x, y)| Circle::new((x, y), 6, DEFAULTS.stroke_width(2)));
+        let marks: [Mark; 4] = [
+            ("settings swept", &|p| !p.on_front, 2, 3, GREY.filled()),
+            ("Pareto front", &|p| p.on_front, 3, 3, FRONT.filled()),
+            ("the article's settings", &|p| p.settings == *article, 8, 6, ARTICLE.stroke_width(2)),
+            ("octomarch's defaults", &|p| p.settings == *default, 10, 6, DEFAULTS.stroke_width(2)),
+        ];
+        for (label, shown, radius, legend, style) in marks {
+            chart
+                .draw_series(points.iter().filter(|p| shown(p)).map(|p| Circle::new(at(p), radius, style)))?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x, y), legend, style));
+        }
         if psnr {
             chart
                 .configure_series_labels()
@@ -113,4 +104,12 @@ fn draw(
     }
     root.present()?;
     Ok(())
+}
+
+/// A tick label with three significant digits and no trailing zeros (log-scale ticks such as
+/// 0.30000000000000004 otherwise print in full).
+fn tick(v: f64) -> String {
+    let decimals = (2 - v.abs().max(1e-9).log10().floor() as i32).max(0) as usize;
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
 }
