@@ -3,8 +3,8 @@
 //!
 //! `cargo run --release --example packets`
 
-use octomarch::compile::{PacketSdf, ScalarSdf, compile};
-use octomarch::sdf::simplify;
+use octomarch::simplify;
+use octomarch::{PacketSdf, ScalarSdf, compile};
 use octomarch::{V3, Vec3x8, dvec3, f32x8, sphere, torus};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -1,28 +1,129 @@
 //! # octomarch
 //!
 //! Signed-distance-function scenes rendered by sphere tracing on the CPU, in SIMD packets of rays.
+//! Every item lives at the crate root; this page walks the data path, stage by stage, with an
+//! example that runs (as a doc test) for each.
 //!
-//! The data path: a [`Scene`] (from the Rust builder API or a Rhai script) holds an [`Sdf`] tree;
-//! the tree is [simplified](sdf::simplify) and [compiled](compile::compile) into closures over a
-//! lane type ([`f32`], [`f64`], [`f32x8`], [`f32x16`] or a [`Pair`] of them); the
-//! [renderer](mod@render) spreads bands of rows over the cores, fills the 8×8 blocks that cannot see
-//! the scene with the background, marches each 64×8 tile's packets ([`SimdLanes`]: 8×4 pixels as
-//! `Pair<f32x16>` with AVX-512, 4×4 as `Pair<f32x8>` elsewhere) with masked early termination on
-//! the tree pruned for that tile, shades the hits and writes a [`Frame`].
+//! ## 1. The scene
+//!
+//! An [`Sdf`] is an immutable tree of primitives ([`sphere`], [`cube`], [`torus`], …), CSG
+//! ([`Sdf::union`], [`Sdf::smooth_union`], …), rigid transforms, scales and domain warps. Every
+//! builder checks its numbers and returns an [`SdfError`] for NaN, negative or zero sizes. A
+//! [`Scene`] adds the [`Camera`], [`Lighting`], background and [`MarchSettings`]; with the
+//! `script` feature, [`load_scene`] and [`run_script`] build one from the Rhai scene language.
 //!
 //! ```
-//! use octomarch::{Scene, RenderOptions, render, sphere, cube};
+//! use octomarch::{Camera, Material, Scene, cube, dvec3, sphere};
 //!
-//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! let shape = cube(1.0)?.intersect(&sphere(1.2)?).rotate_y(0.5)?;
-//! let frame = render(&Scene::new(shape), &RenderOptions::new(160, 90));
-//! assert!(frame.stats.hits > 0);
+//! # fn main() -> Result<(), octomarch::SdfError> {
+//! let nut = cube(1.0)?.intersect(&sphere(1.2)?).rotate_y(0.5)?;
+//! let mut scene = Scene::new(nut.material(Material::phong(0.2, dvec3(0.8, 0.3, 0.2), 0.5, 16.0)?));
+//! scene.camera = Camera::look_at(dvec3(4.0, 3.0, 5.0), dvec3(0.0, 0.0, 0.0), 45.0);
+//! scene.lighting.shadows = Some(16.0);
+//! assert!(sphere(-1.0).is_err(), "a negative radius is refused");
 //! # Ok(()) }
 //! ```
 //!
+//! ## 2. Compiling
+//!
+//! [`simplify`] folds the tree (transforms into one matrix, constant blends into plain CSG), then
+//! [`compile`] turns it into one closure over a lane type: [`f32`], [`f64`] (the reference), or a
+//! SIMD vector ([`f32x8`], [`f32x16`], a [`Pair`] of them; [`SimdLanes`] is the renderer's). All
+//! of them come from the same formulas, written once over the [`Real`] trait.
+//!
+//! ```
+//! use octomarch::{V3, Vec3x8, compile, dvec3, f32x8, simplify, sphere, torus};
+//!
+//! # fn main() -> Result<(), octomarch::SdfError> {
+//! let tree = simplify(&torus(1.0, 0.3)?.smooth_union(&sphere(0.5)?, 0.2)?);
+//! let one = compile::<f64>(&tree);
+//! let eight = compile::<f32x8>(&tree);
+//! let points = Vec3x8::from_lanes(|i| dvec3(i as f64 * 0.3, 0.1, 0.0));
+//! let d = eight(&points).to_array();
+//! for i in 0..8 {
+//!     let exact = one(&V3::splat(points.lane(i)));
+//!     assert!((d[i] as f64 - exact).abs() < 1e-5);
+//! }
+//! # Ok(()) }
+//! ```
+//!
+//! ## 3. Packets of rays
+//!
+//! The renderer generates a tile's rays ([`Camera::rays`], [`RayGen`]) into a [`RayBatch`]
+//! (structure of arrays); a [`TileMarcher`] sphere-traces them, packet by packet with masked early
+//! termination or as a stream, and writes each ray's outcome back into the batch: where it
+//! stopped, its steps, and whether it hit or reached the step cap. Library users who march their
+//! own rays use the same pieces.
+//!
+//! ```
+//! use octomarch::{Camera, MarchParams, MarchSettings, RayBatch, Strategy, TileMarcher, V3, Real};
+//! use octomarch::{compile, dvec3, f32x8, simplify, sphere};
+//!
+//! # fn main() -> Result<(), octomarch::SdfError> {
+//! let tree = simplify(&sphere(1.0)?);
+//! let dist = compile::<f32x8>(&tree);
+//! let eye = dvec3(0.0, 0.0, 4.0);
+//! let rays = Camera::look_at(eye, dvec3(0.0, 0.0, 0.0), 40.0).rays(64, 64);
+//! let settings = MarchSettings::default();
+//! let params = MarchParams::<f32x8>::new(&settings, rays.pixel_angle);
+//! // One packet: eight pixels of the middle row, marched from the eye.
+//! let mut batch = RayBatch::<f32x8>::default();
+//! let dir = V3::<f32x8>::from_lanes(|i| rays.dir(28.0 + i as f64, 32.0));
+//! batch.start(0, &dir, f32x8::splat(0.0), f32x8::splat(100.0), f32x8::LANE_BITS);
+//! let marcher = TileMarcher { dist: &dist, single: None, origin: eye, params: &params, strategy: Strategy::Packets };
+//! marcher.march(&mut batch, 8);
+//! for i in 0..8 {
+//!     assert_eq!(batch.hit[i], 1.0, "lane {i} hits the sphere");
+//!     assert!((batch.t[i] - 3.0).abs() < 0.01, "about 3 units from the eye");
+//! }
+//! # Ok(()) }
+//! ```
+//!
+//! ## 4. Rendering
+//!
+//! [`render`] spreads bands of rows over the cores (rayon), fills the 8×8 blocks that cannot see
+//! the scene with the background, marches each 64×8 tile's packets on the tree pruned for that
+//! tile, shades the hits (normals from the gradient, Phong, soft shadows, occlusion, fog) and
+//! writes a [`Frame`]: RGBA, plus depth and steps when [`Outputs`] asks, and [`Stats`]. A
+//! [`Prepared`] scene keeps its compiled trees between frames (the window's loop).
+//!
+//! ```
+//! use octomarch::{Outputs, RenderOptions, Scene, View, render, sphere};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let scene = Scene::new(sphere(1.0)?);
+//! let frame = render(&scene, &RenderOptions::new(160, 90).with_outputs(Outputs::ALL));
+//! assert!(frame.stats.hits > 0 && frame.stats.nan_pixels == 0);
+//! assert_eq!(frame.depth.len(), 160 * 90);
+//! let normals = render(&scene, &RenderOptions::new(160, 90).with_view(View::Normals));
+//! let mut png = std::io::Cursor::new(Vec::new());
+//! normals.write_png(&mut png)?;
+//! # Ok(()) }
+//! ```
+//!
+//! ## 5. Accuracy
+//!
+//! [`render_reference`] renders the same scene in f64 with a thousandth-of-a-pixel hit threshold,
+//! bisected hits and a large step cap, and says where even it is unsure; [`compare`] measures a
+//! frame against it ([`ErrorReport`]: hit mismatch, PSNR, depth error), [`error_image`] shows
+//! where they differ, and [`sweep`] measures run time against error over a grid of settings.
+//!
+//! ```
+//! use octomarch::{Outputs, RenderOptions, Scene, compare, cube, render, render_reference, sphere};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let scene = Scene::new(cube(1.0)?.difference(&sphere(1.3)?));
+//! let opts = RenderOptions::new(96, 54).with_outputs(Outputs::ALL);
+//! let e = compare(&render(&scene, &opts), &render_reference(&scene, &opts));
+//! assert!(e.hit_mismatch < 0.001 && e.psnr_db > 40.0, "{e:?}");
+//! # Ok(()) }
+//! ```
+//!
+//! ## Features
+//!
 //! The core needs no optional feature; `script` (the Rhai scene language and the built-in
-//! scenes), `window`, `plot`, `serde`, `cli` (the binary) and `fuzzing` add the rest (see the
-//! README).
+//! scenes), `window`, `plot`, `serde`, `cli` (the binary) and `fuzzing` (the [`fuzzing`] module)
+//! add the rest (see the README).
 //!
 //! Build with `-C target-cpu=native` (see the README): `wide` picks its SIMD instructions at
 //! compile time, and without AVX an `f32x8` runs as two SSE halves (and without AVX-512 the SIMD
@@ -31,28 +132,61 @@
 #![warn(missing_docs)]
 
 mod camera;
-pub mod compile;
+mod compile;
 #[cfg(feature = "fuzzing")]
 pub mod fuzzing;
 mod lanes;
-pub mod march;
-pub mod quality;
-pub mod render;
-pub mod scene;
-pub mod sdf;
-pub mod shade;
+mod march;
+mod quality;
+mod render;
+mod scene;
+mod sdf;
+mod shade;
 #[cfg(feature = "window")]
-pub mod window;
+mod window;
 
-pub use camera::{Camera, LaneRays, RayGen, article_fov_y};
-pub use lanes::{MAX_LANES, Pair, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, simd_level};
-pub use render::{Backend, Frame, Outputs, Phase, RenderOptions, Stats, View, render, render_into};
-pub use scene::Scene;
+// The API, one path per item, in the order of the data path.
+
+// 1. The scene: a tree of shapes built in Rust or by a script, with camera, lights and settings.
+pub use camera::{Camera, article_fov_y};
 #[cfg(feature = "script")]
-pub use scene::{ScriptError, load_scene, run_script};
+pub use scene::{
+    BUILTIN_SCENES, Receiver, SceneScript, ScriptError, ScriptLimits, WORDS, Word, builtin_source, load_scene,
+    load_script, registered_words, run_script, scene_source, suggestion,
+};
+pub use scene::{Scene, SettingValue, Settings, article_lights};
 pub use sdf::{
-    Material, Sdf, SdfError, box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere,
-    torus,
+    Aabb, Blend, MAX_PARAM, Material, Node, Primitive, Rgb, Sdf, SdfError, box3, capsule, cone, cube, cylinder,
+    ellipsoid, octahedron, plane, round_box, simplify, sphere, torus,
+};
+pub use shade::{Fog, Light, Lighting, NormalMode, NormalSettings};
+
+// 2. Compiling: the simplified tree as closures over a lane type.
+pub use compile::{Eval, PacketSdf, RefSdf, ScalarSdf, compile};
+pub use lanes::{MAX_LANES, Pair, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, simd_level};
+
+// 3. Packets of rays: generation and sphere tracing.
+pub use camera::{LaneRays, RayGen};
+pub use march::{
+    BATCH, CAP_HIT_FACTOR, EpsilonMode, MarchParams, MarchSettings, RayBatch, SettingsError, StepCap, Strategy,
+    TileCost, TileMarcher,
+};
+pub use shade::{AO_REACH, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, penumbra_reference, soft_shadow};
+
+// 4. Rendering: tiles over the cores, shading, the frame and its statistics.
+pub use render::{
+    Backend, Frame, MAX_PIXELS, MAX_SIDE, Outputs, Phase, Prepared, RenderOptions, Stats, View, render, render_into,
+    thread_pool,
+};
+#[cfg(feature = "window")]
+pub use window::{Orbit, WINDOW_KEYS, WindowConfig, WindowError, WindowReport, display_available, run_window};
+
+// 5. Accuracy: the f64 reference, error metrics, the settings sweep.
+#[cfg(feature = "plot")]
+pub use quality::plot_pareto;
+pub use quality::{
+    CheckReport, ErrorReport, NodeFindings, ParetoPoint, REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, check, compare,
+    error_image, pareto_front, reference_settings, render_reference, settings_grid, shadow_psnr, sweep,
 };
 
 /// Re-exported so library users build vectors with the same type the API takes.

@@ -3,9 +3,9 @@
 
 mod common;
 
-use octomarch::march::MarchSettings;
-use octomarch::quality::{compare, render_reference};
+use octomarch::Settings;
 use octomarch::{Outputs, RenderOptions, load_scene, render};
+use octomarch::{compare, render_reference};
 
 const PARTS: [(&str, f64); 6] =
     [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];
@@ -15,8 +15,7 @@ fn six_parts_with_default_settings_match_the_reference() {
     let opts = RenderOptions::new(640, 360).with_outputs(Outputs::ALL);
     for (name, t) in PARTS {
         let mut scene = load_scene(name, t).unwrap();
-        let (min_dist, max_dist) = (scene.march.min_dist, scene.march.max_dist);
-        scene.march = MarchSettings { min_dist, max_dist, ..MarchSettings::default() };
+        scene.set_settings(Settings::default().with_range_of(&scene.march));
         let reference = render_reference(&scene, &opts);
         let frame = render(&scene, &opts);
         let e = compare(&frame, &reference);
@@ -50,7 +49,7 @@ fn reference_is_deterministic_and_on_the_surface() {
     let (a, b) = (render_reference(&scene, &opts), render_reference(&scene, &opts));
     assert_eq!(a.rgba, b.rgba);
     assert_eq!(a.depth, b.depth);
-    let f = octomarch::compile::compile::<f64>(&scene.sdf);
+    let f = octomarch::compile::<f64>(&scene.sdf);
     let rays = scene.camera.rays(160, 90);
     let mut off = Vec::new();
     for y in 0..90 {

@@ -246,7 +246,7 @@ fn error_pareto_and_check_json_fields() {
 #[test]
 fn every_builtin_scene_passes_check() {
     let d = tempdir("checkall");
-    for (name, _, _) in octomarch::scene::BUILTIN_SCENES {
+    for (name, _, _) in octomarch::BUILTIN_SCENES {
         let out = octomarch(&["check", name, "--samples", "1500", "--json"], &d);
         let v = json(&out);
         assert!(out.status.success(), "{name}: {v}");

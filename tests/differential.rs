@@ -57,8 +57,8 @@ fn fuzz_finding_small_shape_under_twist_and_bend() {
 /// is left unresolved (before, each of them was reported as unsure).
 #[test]
 fn reference_rays_past_the_first_cap_march_on() {
-    use octomarch::quality::{REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, render_reference};
     use octomarch::{Outputs, RenderOptions};
+    use octomarch::{REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, render_reference};
     let data = seed_bytes(1162);
     let scene = arbitrary_scene(&mut arbitrary::Unstructured::new(&data), Mix::Hard).expect("seed 1162 gives a scene");
     let frame = render_reference(&scene, &RenderOptions::new(96, 54).with_outputs(Outputs::ALL));

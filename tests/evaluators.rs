@@ -5,9 +5,9 @@
 mod common;
 
 use common::{Rng, catalogue};
-use octomarch::compile::{Eval, compile};
-use octomarch::sdf::simplify;
+use octomarch::simplify;
 use octomarch::{DVec3, Pair, Real, V3, f32x8, f32x16};
+use octomarch::{Eval, compile};
 
 const POINTS: usize = 10_000;
 

@@ -4,7 +4,7 @@
 mod common;
 
 use common::{hit_mismatch, psnr};
-use octomarch::render::Prepared;
+use octomarch::Prepared;
 use octomarch::{Backend, Frame, Outputs, RenderOptions, load_scene, render};
 
 const PARTS: [(&str, f64); 6] =
@@ -90,7 +90,7 @@ fn moving_lights_do_not_recompile() {
 fn ray_stream_matches_packet_marching() {
     let (w, h) = (173, 61);
     let opts = RenderOptions::new(w, h).with_outputs(Outputs::ALL);
-    for &(name, _, _) in octomarch::scene::BUILTIN_SCENES {
+    for &(name, _, _) in octomarch::BUILTIN_SCENES {
         let scene = load_scene(name, 1.3).expect("built-in scene loads");
         let mut p = Prepared::<octomarch::f32x8>::new(&scene);
         let (mut streamed, mut packets) = (Frame::new(w, h), Frame::new(w, h));
@@ -116,7 +116,7 @@ fn ray_stream_matches_packet_marching() {
 fn culling_and_pruning_change_nothing() {
     let (w, h) = (173, 61);
     let opts = RenderOptions::new(w, h).with_outputs(Outputs::ALL);
-    for &(name, _, _) in octomarch::scene::BUILTIN_SCENES {
+    for &(name, _, _) in octomarch::BUILTIN_SCENES {
         let scene = load_scene(name, 1.3).expect("built-in scene loads");
         let mut moved = scene.clone();
         moved.camera.eye += octomarch::dvec3(0.3, -0.2, 0.1);
@@ -204,7 +204,7 @@ fn fog_fades_far_surfaces_into_its_colour() {
     assert!(off(px(&with, 48, far)) < off(px(&with, 48, near)), "the far floor is not nearer the fog colour");
     assert!(off(px(&with, 48, near)) < off(px(&without, 48, near)), "fog left the near floor unchanged");
     // The reference applies the same fog.
-    let reference = octomarch::quality::render_reference(&s, &opts);
+    let reference = octomarch::render_reference(&s, &opts);
     assert!(psnr(&with.rgba, &reference.rgba) > 45.0);
     // Density 0 is no fog; a negative one is an error.
     let none = octomarch::run_script(&format!("{src}.fog(0.5, 0)"), "f.rhai", 0.0, Default::default()).expect("script");

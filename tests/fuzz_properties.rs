@@ -30,7 +30,7 @@ proptest! {
     #[test]
     fn scene_script_mutated(cut in 0usize..400, junk in "[a-z0-9(){}.,;|&+*/ -]{0,12}") {
         // Valid scripts with a splice of junk: parse errors, type errors and runtime errors.
-        let src = octomarch::scene::builtin_source("part6").unwrap_or_default();
+        let src = octomarch::builtin_source("part6").unwrap_or_default();
         let cut = cut.min(src.len());
         let cut = (0..=cut).rev().find(|&i| src.is_char_boundary(i)).unwrap_or(0);
         let mutated = format!("{}{}{}", &src[..cut], junk, &src[cut..]);

@@ -8,10 +8,10 @@
 mod common;
 
 use common::catalogue;
-use octomarch::compile::compile;
-use octomarch::march::{BATCH, MarchParams, MarchSettings, RayBatch, StepCap, Strategy, TileMarcher};
-use octomarch::sdf::{Sdf, simplify};
+use octomarch::compile;
+use octomarch::{BATCH, MarchParams, MarchSettings, RayBatch, StepCap, Strategy, TileMarcher};
 use octomarch::{Camera, DVec3, Pair, Real, V3, f32x8, f32x16};
+use octomarch::{Sdf, simplify};
 
 /// Outcome of one ray: hit, exhausted, steps, t.
 type Outcome = (bool, bool, u32, f64);
@@ -78,7 +78,7 @@ fn every_strategy_and_lane_type_gives_each_ray_the_one_lane_outcome() {
     let article = MarchSettings {
         max_steps: 255,
         epsilon: 1e-4,
-        epsilon_mode: octomarch::march::EpsilonMode::Absolute,
+        epsilon_mode: octomarch::EpsilonMode::Absolute,
         omega: 1.0,
         step_cap: StepCap::Miss,
         refine: false,

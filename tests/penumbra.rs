@@ -5,11 +5,11 @@
 mod common;
 
 use common::{Rng, catalogue};
-use octomarch::compile::compile;
-use octomarch::quality::shadow_psnr;
-use octomarch::sdf::simplify;
-use octomarch::shade::{PENUMBRA_TOLERANCE, ShadowRays, penumbra_reference, soft_shadow};
+use octomarch::compile;
+use octomarch::shadow_psnr;
+use octomarch::simplify;
 use octomarch::{DVec3, RenderOptions, V3, load_scene};
+use octomarch::{PENUMBRA_TOLERANCE, ShadowRays, penumbra_reference, soft_shadow};
 
 /// The model's minimum by brute force: `k·f/t` every 10⁻⁴ along the ray (an upper bound of
 /// the true minimum, close to it).

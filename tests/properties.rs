@@ -4,8 +4,8 @@
 mod common;
 
 use common::{EXACT, Rng, catalogue};
-use octomarch::compile::compile;
-use octomarch::sdf::simplify;
+use octomarch::compile;
+use octomarch::simplify;
 use octomarch::{DVec3, V3, cube, cylinder, dvec3, plane, sphere, torus};
 
 fn f64_eval(s: &octomarch::Sdf) -> impl Fn(DVec3) -> f64 + use<> {

@@ -1,10 +1,10 @@
 //! The scene language: every vocabulary item, and the errors of bad scripts.
 
-use octomarch::compile::compile;
-use octomarch::march::{EpsilonMode, NormalMode};
-use octomarch::scene::ScriptLimits;
-use octomarch::sdf::simplify;
+use octomarch::ScriptLimits;
+use octomarch::compile;
+use octomarch::simplify;
 use octomarch::{DVec3, Material, Scene, V3, dvec3, run_script};
+use octomarch::{EpsilonMode, NormalMode};
 
 fn scene(src: &str) -> Scene {
     run_script(src, "test.rhai", 0.0, ScriptLimits::default()).unwrap_or_else(|e| panic!("{src}: {e}"))
@@ -102,7 +102,7 @@ fn materials_and_scene_settings() {
     let m = s.march;
     assert_eq!((m.max_steps, m.epsilon, m.epsilon_mode), (100, 0.5, EpsilonMode::Pixel));
     assert_eq!(
-        (m.min_dist, m.max_dist, m.omega, m.normals, m.normal_epsilon),
+        (m.min_dist, m.max_dist, m.omega, s.normals.mode, s.normals.epsilon),
         (0.1, 50.0, 1.2, NormalMode::Tetra, 0.001)
     );
 }
@@ -214,7 +214,7 @@ fn loop_built_chains_of_unions_and_intersections_stay_shallow() {
          scene(union(a)).camera(vec3(0.0, 4.0, 9.0), vec3(0.0, 0.0, 0.0), 45.0)"
     ));
     assert!(chain.sdf.depth() <= 131, "a chain of 20 000 unions is {} deep", chain.sdf.depth());
-    let flat = |s: &octomarch::Scene| octomarch::sdf::simplify(&s.sdf).node_count();
+    let flat = |s: &octomarch::Scene| octomarch::simplify(&s.sdf).node_count();
     assert_eq!(flat(&chain), flat(&array));
     let opts = octomarch::RenderOptions::new(64, 36);
     assert_eq!(octomarch::render(&chain, &opts).rgba, octomarch::render(&array, &opts).rgba);
@@ -230,7 +230,7 @@ fn loop_built_chains_of_unions_and_intersections_stay_shallow() {
 /// lists nothing the engine lacks; the README links to it.
 #[test]
 fn the_language_reference_matches_the_engine() {
-    use octomarch::scene::{WORDS, registered_words};
+    use octomarch::{WORDS, registered_words};
     let doc =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scene-language.md")).expect("reference");
     // Property getters are registered as `get$x`.

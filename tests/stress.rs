@@ -3,8 +3,8 @@
 
 mod common;
 
-use octomarch::quality::{compare, render_reference};
 use octomarch::{Outputs, RenderOptions, load_scene, render};
+use octomarch::{compare, render_reference};
 
 /// (scene, largest hit mismatch, smallest PSNR in dB, why the bound is what it is)
 const CASES: &[(&str, f64, f64, &str)] = &[
@@ -70,7 +70,7 @@ fn far_scene_looks_like_the_same_scene_at_the_origin() {
     let far_src = std::fs::read_to_string(&path).unwrap();
     let near_src = far_src.replace("vec3(100000.0, 0.0, 100000.0)", "vec3(0.0, 0.0, 0.0)");
     assert_ne!(far_src, near_src);
-    let limits = octomarch::scene::ScriptLimits::default();
+    let limits = octomarch::ScriptLimits::default();
     let far = octomarch::run_script(&far_src, "far", 0.0, limits).unwrap();
     let near = octomarch::run_script(&near_src, "near", 0.0, limits).unwrap();
     let opts = RenderOptions::new(320, 180).with_outputs(Outputs::ALL);

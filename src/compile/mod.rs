@@ -9,7 +9,7 @@ mod variants;
 
 pub use distance::{Eval, compile};
 pub use material::{MaterialEval, MaterialTable, compile_materials};
-pub use variants::{TileTree, Variant, Variants};
+pub use variants::{TileTree, Variants};
 
 use crate::lanes::f32x8;
 

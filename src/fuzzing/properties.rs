@@ -6,10 +6,11 @@ use super::{arbitrary_invalid, arbitrary_tree, float, vec};
 use crate::Camera;
 use crate::compile::compile;
 use crate::lanes::{Real, V3, Vec3x8, f32x8};
-use crate::march::{EpsilonMode, NormalMode, StepCap};
+use crate::march::{EpsilonMode, StepCap};
 use crate::render::{Backend, Frame, Outputs, Prepared, RenderOptions, render};
 use crate::scene::{Scene, ScriptLimits, run_script};
 use crate::sdf::simplify;
+use crate::shade::NormalMode;
 use arbitrary::Unstructured;
 use glam::DVec3;
 
@@ -112,7 +113,7 @@ pub fn scene_script(data: &[u8]) {
     match run_script(&source, "fuzz.rhai", 1.0, limits) {
         Ok(scene) => {
             assert!(scene.sdf.node_count() <= limits.max_nodes);
-            assert!(scene.march.validate().is_ok());
+            assert!(scene.settings().validate().is_ok());
         }
         Err(e) => {
             let text = e.to_string();
@@ -141,12 +142,12 @@ pub fn march_packet(data: &[u8]) {
     m.epsilon_mode = if u.arbitrary().unwrap_or(false) { EpsilonMode::Pixel } else { EpsilonMode::Absolute };
     m.epsilon = float(&mut u, 1e-6, 2.0).unwrap_or(1e-3);
     m.omega = float(&mut u, 1.0, 1.99).unwrap_or(1.0);
-    m.normals = if u.arbitrary().unwrap_or(false) { NormalMode::Tetra } else { NormalMode::Central };
     m.step_cap = if u.arbitrary().unwrap_or(false) { StepCap::Best } else { StepCap::Miss };
     m.refine = u.arbitrary().unwrap_or(false);
     m.cone = u.arbitrary().unwrap_or(true);
     m.bounds = u.arbitrary().unwrap_or(true);
     m.max_dist = float(&mut u, 1.0, 500.0).unwrap_or(100.0);
+    scene.normals.mode = if u.arbitrary().unwrap_or(false) { NormalMode::Tetra } else { NormalMode::Central };
     scene.lighting.shadows = u.arbitrary::<bool>().unwrap_or(false).then_some(8.0);
     scene.lighting.ao = u.arbitrary::<bool>().unwrap_or(false).then_some(1.0);
     assert!(m.validate().is_ok());

@@ -64,7 +64,7 @@ impl<T: Real> RayBatch<T> {
     }
     /// Writes a marched packet's directions and outcome at index `base`.
     #[inline]
-    pub fn put(&mut self, base: usize, dir: &V3<T>, r: &MarchResult<T>) {
+    pub(crate) fn put(&mut self, base: usize, dir: &V3<T>, r: &MarchResult<T>) {
         let flag = |m: T::Mask| T::select(m, T::one(), T::zero());
         dir.x.write_lanes(&mut self.dir[0][base..]);
         dir.y.write_lanes(&mut self.dir[1][base..]);
@@ -76,7 +76,7 @@ impl<T: Real> RayBatch<T> {
     }
     /// The packet whose rays start at index `base`.
     #[inline]
-    pub fn packet(&self, base: usize) -> BatchPacket<T> {
+    pub(crate) fn packet(&self, base: usize) -> BatchPacket<T> {
         let lanes = |a: &[T::Elem]| T::read_lanes(&a[base..]);
         let half = T::splat(0.5);
         BatchPacket {
@@ -94,7 +94,7 @@ impl<T: Real> RayBatch<T> {
     }
     /// The box holding the hit points of the first `n` rays (a multiple of the lane count), seen
     /// from `origin` (empty if none): the points as the lane type computes them, packet-wide.
-    pub fn hit_box(&self, n: usize, origin: DVec3) -> Aabb {
+    pub(crate) fn hit_box(&self, n: usize, origin: DVec3) -> Aabb {
         let o = V3::<T>::splat(origin);
         let (far, near) = (V3::<T>::splat(DVec3::INFINITY), V3::<T>::splat(DVec3::NEG_INFINITY));
         let (mut lo, mut hi) = (far, near);

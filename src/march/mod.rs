@@ -12,8 +12,8 @@ mod tile;
 
 pub use batch::{BATCH, BatchPacket, RayBatch};
 pub use cone::{Cone, cone_starts};
-pub use settings::{EpsilonMode, MarchSettings, NormalMode, SettingValue, SettingsError, StepCap};
-pub use stream::{StreamStats, march_stream};
+pub use settings::{EpsilonMode, MarchSettings, SettingsError, StepCap};
+pub use stream::march_stream;
 pub use tile::{Strategy, TileCost, TileMarcher};
 
 pub use state::CAP_HIT_FACTOR;
@@ -46,7 +46,7 @@ pub struct MarchParams<T> {
     pub bisect: u32,
     /// Hand the packet's last lanes back once no more than this many are still marching (0 =
     /// never): eight-wide steps for one or two lanes waste the rest, and the renderer finishes
-    /// such lanes one at a time instead. They come back in [`MarchResult::pending`].
+    /// such lanes one at a time instead. They come back marked pending in the march result.
     pub handoff: u32,
 }
 
@@ -90,15 +90,6 @@ pub struct MarchResult<T: Real> {
     /// Lanes handed back still marching (see [`MarchParams::handoff`]); their `t` is the last
     /// point known safe, their `steps` the steps taken so far.
     pub pending: T::Mask,
-}
-
-impl<T: Real> MarchResult<T> {
-    /// The result for a packet with no lane to march: every ray stays at `t0`, no steps.
-    #[inline]
-    pub fn nothing(t0: T) -> Self {
-        let none = T::mask_splat(false);
-        MarchResult { t: t0, hit: none, steps: T::zero(), exhausted: none, evals: 0, pending: none }
-    }
 }
 
 /// Marches rays `origin + t·dir` for `t` in `[t0, t1)`, lanes in `active` only, all lanes of

@@ -5,16 +5,17 @@
 use super::metrics::{ErrorReport, compare};
 use super::reference::render_reference;
 use crate::lanes::SimdLanes;
-use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
+use crate::march::{EpsilonMode, MarchSettings, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
-use crate::scene::Scene;
+use crate::scene::{Scene, Settings};
+use crate::shade::{NormalMode, NormalSettings};
 use std::time::Instant;
 
 /// One setting's cost and error.
 #[derive(Clone, Debug)]
 pub struct ParetoPoint {
-    /// The march settings.
-    pub settings: MarchSettings,
+    /// The march and normal settings.
+    pub settings: Settings,
     /// Median SIMD render time, ms.
     pub ms: f64,
     /// Mean steps per ray.
@@ -29,27 +30,28 @@ pub struct ParetoPoint {
 /// both normal stencils, the article's cap rule against best-candidate-plus-refinement, and the
 /// skipping: none (the article's loop), bounds, bounds and cone pre-pass. The distance range
 /// stays the scene's.
-pub fn settings_grid(base: &MarchSettings) -> Vec<MarchSettings> {
+pub fn settings_grid(base: &Settings) -> Vec<Settings> {
     let mut eps: Vec<(EpsilonMode, f64)> = [1e-3, 1e-4, 1e-5].iter().map(|&e| (EpsilonMode::Absolute, e)).collect();
     eps.extend([0.1, 0.03, 0.01, 0.003].iter().map(|&e| (EpsilonMode::Pixel, e)));
     let mut grid = Vec::new();
     for &(epsilon_mode, epsilon) in &eps {
         for omega in [1.0, 1.2, 1.4, 1.6] {
             for max_steps in [64, 255, 512] {
-                for normals in [NormalMode::Central, NormalMode::Tetra] {
+                for mode in [NormalMode::Central, NormalMode::Tetra] {
                     for (step_cap, refine) in [(StepCap::Miss, false), (StepCap::Best, true)] {
                         for (bounds, cone) in [(false, false), (true, false), (true, true)] {
-                            let s = MarchSettings {
+                            let march = MarchSettings {
                                 max_steps,
                                 epsilon,
                                 epsilon_mode,
                                 omega,
-                                normals,
                                 step_cap,
                                 refine,
-                                ..*base
+                                bounds,
+                                cone,
+                                ..base.march
                             };
-                            grid.push(MarchSettings { bounds, cone, ..s });
+                            grid.push(Settings { march, normals: NormalSettings { mode, ..base.normals } });
                         }
                     }
                 }
@@ -64,7 +66,7 @@ pub fn settings_grid(base: &MarchSettings) -> Vec<MarchSettings> {
 pub fn sweep(
     scene: &Scene,
     opts: &RenderOptions,
-    grid: &[MarchSettings],
+    grid: &[Settings],
     repeats: usize,
     mut progress: impl FnMut(usize, usize),
 ) -> (Vec<ParetoPoint>, f64) {
@@ -73,7 +75,7 @@ pub fn sweep(
     let mut points = Vec::with_capacity(grid.len());
     for (i, settings) in grid.iter().enumerate() {
         let mut s = scene.clone();
-        s.march = *settings;
+        s.set_settings(*settings);
         let p = Prepared::<SimdLanes>::new(&s);
         let timed = opts.with_outputs(Outputs::COLOR);
         p.render_into(&timed, &mut frame);

@@ -3,7 +3,7 @@
 //! article's settings in blue and octomarch's defaults in green.
 
 use super::pareto::ParetoPoint;
-use crate::march::MarchSettings;
+use crate::scene::Settings;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -32,8 +32,8 @@ fn register_font() -> Result<(), String> {
 /// Writes the plot of `points` to `path` (a PNG); `article` and `default` are marked if present.
 pub fn plot_pareto(
     points: &[ParetoPoint],
-    article: &MarchSettings,
-    default: &MarchSettings,
+    article: &Settings,
+    default: &Settings,
     title: &str,
     path: &Path,
 ) -> Result<(), String> {
@@ -43,8 +43,8 @@ pub fn plot_pareto(
 
 fn draw(
     points: &[ParetoPoint],
-    article: &MarchSettings,
-    default: &MarchSettings,
+    article: &Settings,
+    default: &Settings,
     title: &str,
     path: &Path,
 ) -> Result<(), Box<dyn std::error::Error>> {

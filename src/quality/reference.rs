@@ -3,31 +3,33 @@
 //! reach the cap march on, from the start, with three times the steps; those still marching
 //! then are reported as unresolved.
 
-use crate::march::{EpsilonMode, MarchSettings, NormalMode, StepCap};
+use crate::march::{EpsilonMode, MarchSettings, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
-use crate::scene::Scene;
+use crate::scene::{Scene, Settings};
+use crate::shade::{NormalMode, NormalSettings};
 
 /// The reference's first step cap: rays that reach it march again with [`REFERENCE_MAX_STEPS`].
 pub const REFERENCE_FIRST_STEPS: u32 = 20_000;
 /// The reference's final step cap: its rays that reach it are reported as unresolved.
 pub const REFERENCE_MAX_STEPS: u32 = 60_000;
 
-/// Reference march settings for a scene's own settings (its distance range is kept).
-pub fn reference_settings(s: &MarchSettings) -> MarchSettings {
-    MarchSettings {
+/// Reference settings for a scene's own settings (its distance range is kept): central normals
+/// with a step of 1e-6, marching as the module comment says.
+pub fn reference_settings(s: &MarchSettings) -> Settings {
+    let normals = NormalSettings { mode: NormalMode::Central, epsilon: 1e-6 };
+    let march = MarchSettings {
         max_steps: REFERENCE_FIRST_STEPS,
         epsilon: 1e-3,
         epsilon_mode: EpsilonMode::Pixel,
         min_dist: s.min_dist,
         max_dist: s.max_dist,
         omega: 1.0,
-        normals: NormalMode::Central,
-        normal_epsilon: 1e-6,
         step_cap: StepCap::Best,
         refine: true,
         cone: false,
         bounds: true,
-    }
+    };
+    Settings { march, normals }
 }
 
 /// Renders the reference frame of `scene` (deterministic; parallel on the current pool). Where
@@ -58,7 +60,9 @@ pub fn render_reference(scene: &Scene, opts: &RenderOptions) -> Frame {
 /// One reference render of `scene` with `max_steps`.
 fn reference_pass(scene: &Scene, opts: &RenderOptions, max_steps: u32) -> Frame {
     let mut s = scene.clone();
-    s.march = MarchSettings { max_steps, ..reference_settings(&scene.march) };
+    let mut settings = reference_settings(&scene.march);
+    settings.march.max_steps = max_steps;
+    s.set_settings(settings);
     let mut p = Prepared::<f64>::new(&s);
     p.bisect = 48;
     // Soft shadows as the minimum over the continuous ray: what the fast estimate approximates.

@@ -96,7 +96,7 @@ pub(crate) fn shade_packet<T: Real>(
         let pos = ctx.origin + dir * t;
         let mut nrm = V3::<T>::splat(DVec3::ZERO);
         if ctx.normals {
-            let (n, e) = normal(dist, pos, march_s.normal_epsilon, march_s.normals);
+            let (n, e) = normal(dist, pos, &p.scene.normals);
             nrm = n;
             stats.sdf_evals += e as u64 * T::LANES as u64;
             clock.lap(stats, Phase::Normals);

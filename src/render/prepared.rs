@@ -211,7 +211,7 @@ impl<T: Real> Prepared<T> {
         let far = m.max_dist;
         let eps = (abs + rel * far).max(8.0 * f32::EPSILON as f64 * far);
         let cap = if m.step_cap == StepCap::Best { pixel_angle * far } else { 0.0 };
-        let raw = eps + 2.0 * m.normal_epsilon + cap + 1e-5 * far + 1e-6;
+        let raw = eps + 2.0 * self.scene.normals.epsilon + cap + 1e-5 * far + 1e-6;
         2f64.powi(raw.log2().ceil() as i32)
     }
 
@@ -221,6 +221,7 @@ impl<T: Real> Prepared<T> {
     /// Returns whether it recompiled.
     pub fn update(&mut self, scene: &Scene) -> bool {
         let same = scene.march == self.scene.march
+            && scene.normals == self.scene.normals
             && scene.default_material == self.scene.default_material
             && scene.sdf == self.scene.sdf;
         if !same {

@@ -5,6 +5,7 @@
 mod builtin;
 #[cfg(feature = "script")]
 mod script;
+mod settings;
 #[cfg(feature = "script")]
 mod vocabulary;
 
@@ -14,13 +15,14 @@ pub use builtin::{BUILTIN_SCENES, builtin_source};
 pub use script::{
     SceneScript, ScriptError, ScriptLimits, load_scene, load_script, registered_words, run_script, scene_source,
 };
+pub use settings::{SettingValue, Settings};
 #[cfg(feature = "script")]
 pub use vocabulary::{Receiver, WORDS, Word, suggestion};
 
 use crate::camera::Camera;
 use crate::march::MarchSettings;
 use crate::sdf::{Material, Sdf};
-use crate::shade::{Light, Lighting};
+use crate::shade::{Light, Lighting, NormalSettings};
 use glam::DVec3;
 
 /// Everything needed to render a picture.
@@ -36,6 +38,8 @@ pub struct Scene {
     pub background: DVec3,
     /// Sphere-tracing settings.
     pub march: MarchSettings,
+    /// How shading takes normals.
+    pub normals: NormalSettings,
     /// Material of surfaces that set none.
     pub default_material: Material,
     /// Whether a script replaced the default lights (its first `.light` does).
@@ -70,10 +74,22 @@ impl Scene {
             },
             background: DVec3::ZERO,
             march: MarchSettings::default(),
+            normals: NormalSettings::default(),
             default_material: Material::default(),
             lights_set: false,
             warnings: Vec::new(),
         }
+    }
+}
+
+impl Scene {
+    /// The march and normal settings together (what `.march(#{ … })` sets).
+    pub fn settings(&self) -> Settings {
+        Settings { march: self.march, normals: self.normals }
+    }
+    /// Replaces the march and normal settings.
+    pub fn set_settings(&mut self, s: Settings) {
+        (self.march, self.normals) = (s.march, s.normals);
     }
 }
 

@@ -2,9 +2,9 @@
 //! untrusted scripts safe, and errors that carry `FILE:LINE:COL`.
 
 use super::Scene;
+use super::SettingValue;
 use super::vocabulary::suggestion;
 use crate::camera::Camera;
-use crate::march::SettingValue;
 use crate::sdf::{self, Material, Sdf, SdfError};
 use crate::shade::{Fog, Light};
 use glam::DVec3;
@@ -473,7 +473,7 @@ fn register_scene(e: &mut Engine, warnings: &Warnings) {
 }
 
 fn apply_march(s: &mut Scene, m: &Map) -> Rr<()> {
-    let mut ms = s.march;
+    let mut ms = s.settings();
     for (key, v) in m {
         let value = if let Ok(b) = v.as_bool() {
             SettingValue::Flag(b)
@@ -484,8 +484,8 @@ fn apply_march(s: &mut Scene, m: &Map) -> Rr<()> {
         };
         ms.set(key, &value).or_else(|e| fail(format!("march: {e}")))?;
     }
-    ms.validate().or_else(|e| fail(e.to_string()))?;
-    s.march = ms;
+    ms.validate().or_else(|e| fail(format!("march: {e}")))?;
+    s.set_settings(ms);
     Ok(())
 }
 

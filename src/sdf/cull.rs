@@ -67,8 +67,6 @@ impl Ball {
 pub struct CullTree {
     root: CullNode,
     slack: f64,
-    /// Prunable children found (some may be past [`MAX_PRUNABLE`]).
-    pub prunable: u32,
 }
 
 #[derive(Clone, Debug)]
@@ -106,6 +104,7 @@ pub type ProbeMaker<'a> = &'a dyn Fn(&Sdf) -> Probe;
 
 impl CullTree {
     /// The structure of `s` with boxes holding every point where a node is below `slack`.
+    #[cfg(test)]
     pub fn new(s: &Sdf, slack: f64) -> CullTree {
         Self::with_probes(s, slack, None)
     }
@@ -113,7 +112,7 @@ impl CullTree {
     pub fn with_probes(s: &Sdf, slack: f64, probe: Option<ProbeMaker<'_>>) -> CullTree {
         let mut next = 0;
         let root = build(s, slack, &mut Probes { make: probe, budget: PROBE_BUDGET }, &mut next);
-        CullTree { root, slack, prunable: next }
+        CullTree { root, slack }
     }
     /// The slack the boxes were built for.
     pub fn slack(&self) -> f64 {
@@ -121,6 +120,7 @@ impl CullTree {
     }
     /// The children that cannot matter inside `f`, or `None` when nothing of the tree can
     /// (the frustum sees only background).
+    #[cfg(test)]
     pub fn dropped(&self, f: &Frustum) -> Option<Dropped> {
         self.dropped_in(f, None)
     }

@@ -119,12 +119,12 @@ impl Frustum {
     }
     /// In the coordinates of a child placed by `p = rot·q + offset`.
     #[inline]
-    pub fn into_rigid(&self, rot: &DMat3, offset: DVec3) -> Frustum {
+    pub fn into_rigid(self, rot: &DMat3, offset: DVec3) -> Frustum {
         Frustum { planes: self.planes.map(|p| p.into_rigid(rot, offset)) }
     }
     /// In the coordinates of a child scaled by `s`.
     #[inline]
-    pub fn into_scaled(&self, s: f64) -> Frustum {
+    pub fn into_scaled(self, s: f64) -> Frustum {
         Frustum { planes: self.planes.map(|p| p.into_scaled(s)) }
     }
 }

@@ -19,7 +19,7 @@ mod transform;
 
 pub use bounds::{Aabb, RayClip};
 pub use csg::Blend;
-pub use cull::{Ball, CullTree, Dropped, MAX_PRUNABLE, Probe, ProbeMaker};
+pub use cull::{Ball, CullTree, Dropped, Probe};
 pub use error::{MAX_PARAM, SdfError};
 pub use frustum::{Frustum, Plane};
 pub use material::{Material, Rgb};

@@ -2,15 +2,59 @@
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
-use crate::march::NormalMode;
+use crate::march::SettingsError;
+
+/// How normals are estimated from the gradient.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalMode {
+    /// Central differences, 6 evaluations (the article's).
+    Central,
+    /// Tetrahedral differences, 4 evaluations.
+    Tetra,
+}
+
+/// How shading takes a hit's normal: the stencil and its step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalSettings {
+    /// The stencil.
+    pub mode: NormalMode,
+    /// Finite-difference step, in scene units.
+    pub epsilon: f64,
+}
+
+impl NormalSettings {
+    /// The article's `estimateNormal`: central differences with a step of 1e-4.
+    pub const ARTICLE: NormalSettings = NormalSettings { mode: NormalMode::Central, epsilon: 1e-4 };
+
+    /// Checks the step; the message names the scene language's key.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        if !(self.epsilon.is_finite() && self.epsilon > 0.0 && self.epsilon <= 1.0) {
+            return Err(SettingsError {
+                field: "normal_epsilon",
+                value: self.epsilon,
+                expected: "a positive number up to 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for NormalSettings {
+    /// octomarch's default: the tetrahedral stencil (4 evaluations, the same picture within the
+    /// Pareto sweep's noise), step 1e-4.
+    fn default() -> Self {
+        NormalSettings { mode: NormalMode::Tetra, epsilon: 1e-4 }
+    }
+}
 
 /// The unit normal at `p`: central differences (6 evaluations, the article's `estimateNormal`)
-/// or the tetrahedral stencil (4). A zero gradient gives the zero vector, never NaN.
+/// or the tetrahedral stencil (4). A zero gradient gives the zero vector, never NaN. Returns the
+/// evaluations it took.
 #[inline]
-pub fn normal<T: Real>(f: &Eval<T>, p: V3<T>, h: f64, mode: NormalMode) -> (V3<T>, u32) {
-    let hh = T::splat(h);
+pub fn normal<T: Real>(f: &Eval<T>, p: V3<T>, s: &NormalSettings) -> (V3<T>, u32) {
+    let hh = T::splat(s.epsilon);
     let z = T::zero();
-    match mode {
+    match s.mode {
         NormalMode::Central => {
             let d = |o: V3<T>| f(&(p + o)) - f(&(p - o));
             let g = V3::new(d(V3::new(hh, z, z)), d(V3::new(z, hh, z)), d(V3::new(z, z, hh)));

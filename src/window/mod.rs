@@ -95,7 +95,7 @@ pub fn display_available() -> bool {
 }
 
 /// The key list `H` prints.
-pub const KEYS: &str = "drag: orbit | wheel or +/-: zoom | WASD/QE: move | space: pause | R: reset camera | 1/2/3: scalar/simd/gpu | V: view | [ ]: render scale | P: screenshot | Tab: overlay | H: help | Esc: quit";
+pub const WINDOW_KEYS: &str = "drag: orbit | wheel or +/-: zoom | WASD/QE: move | space: pause | R: reset camera | 1/2/3: scalar/simd/gpu | V: view | [ ]: render scale | P: screenshot | Tab: overlay | H: help | Esc: quit";
 
 const VIEWS: [View; 5] = [View::Color, View::Normals, View::Depth, View::Steps, View::Shadows];
 
@@ -148,7 +148,7 @@ struct Viewer {
 /// one: the window system's copy overlaps the rendering instead of following it (what is shown
 /// is one frame behind the input). The compiled scene and the frame travel between the threads
 /// by value through two one-slot channels, so a frame allocates nothing.
-pub fn run(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
+pub fn run_window(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
     std::thread::scope(|sc| {
         let (jobs, to_render) = std::sync::mpsc::sync_channel::<(RenderState, Job)>(1);
         let (to_main, done) = std::sync::mpsc::sync_channel::<(RenderState, f64)>(1);
@@ -433,7 +433,7 @@ fn handle_keys(window: &mut Window, v: &mut Viewer, dt: f64, scene: &Scene, shot
             Key::LeftBracket => v.scale = (v.scale / 1.25).max(0.1),
             Key::RightBracket => v.scale = (v.scale * 1.25).min(1.0),
             Key::Tab => v.overlay = !v.overlay,
-            Key::H => eprintln!("{KEYS}"),
+            Key::H => eprintln!("{WINDOW_KEYS}"),
             Key::P => {
                 *shots += 1;
                 let path = format!("octomarch-shot-{shots}.png");

@@ -1,7 +1,7 @@
 //! Shared test fixtures: a catalogue with every node kind, and deterministic random points.
 #![allow(dead_code)]
 
-use octomarch::sdf::Sdf;
+use octomarch::Sdf;
 use octomarch::*;
 
 /// A small deterministic generator (xorshift64*), so failures reproduce.

@@ -141,7 +141,7 @@ pub fn run(a: AnimateArgs) -> Result<(), Failure> {
         .and_then(|()| std::fs::remove_file(&probe))
         .map_err(|e| Failure::input(format!("-o: cannot write into '{}': {e}", dir.display())))?;
     remove_stale_temporaries(dir);
-    let script = octomarch::scene::load_script(&a.scene)?;
+    let script = octomarch::load_script(&a.scene)?;
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();

@@ -212,11 +212,11 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), Failure> {
     let bad = || Failure::input(format!("--size: expected WIDTHxHEIGHT such as 640x360, got '{s}'"));
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
-    let max = octomarch::render::MAX_SIDE;
-    if w == 0 || h == 0 || w > max || h > max || w as u64 * h as u64 > octomarch::render::MAX_PIXELS {
+    let max = octomarch::MAX_SIDE;
+    if w == 0 || h == 0 || w > max || h > max || w as u64 * h as u64 > octomarch::MAX_PIXELS {
         return Err(Failure::input(format!(
             "--size: {w}x{h} is out of range (each side 1..={max}, at most {} pixels)",
-            octomarch::render::MAX_PIXELS
+            octomarch::MAX_PIXELS
         )));
     }
     Ok((w, h))
@@ -237,5 +237,5 @@ pub fn pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
     if threads > 1024 {
         return Err(Failure::input(format!("--threads: at most 1024, got {threads}")));
     }
-    octomarch::render::thread_pool(threads).map_err(|e| Failure::runtime(format!("cannot start threads: {e}")))
+    octomarch::thread_pool(threads).map_err(|e| Failure::runtime(format!("cannot start threads: {e}")))
 }

@@ -5,7 +5,7 @@
 use crate::Failure;
 use crate::args::{BenchArgs, check_time, parse_size, pool};
 use crate::load_scene;
-use octomarch::render::Prepared;
+use octomarch::Prepared;
 use octomarch::{Frame, Phase, RenderOptions, SimdLanes, Stats};
 use serde_json::{Value, json};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -81,8 +81,7 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     let configs = Config::parse(&a.backends)?;
     let mut scene = load_scene(&a.scene.scene, t)?;
     if a.default_march {
-        let (min_dist, max_dist) = (scene.march.min_dist, scene.march.max_dist);
-        scene.march = octomarch::march::MarchSettings { min_dist, max_dist, ..Default::default() };
+        scene.set_settings(octomarch::Settings::default().with_range_of(&scene.march));
     }
     let one = pool(1)?;
     let all = pool(0)?;

@@ -74,7 +74,7 @@ fn main() -> ExitCode {
         Some(Command::Gif(a)) => animate::gif(a),
         Some(Command::Check(a)) => quality_cmd::check(a),
         Some(Command::Scenes) => {
-            for (name, about, _) in octomarch::scene::BUILTIN_SCENES {
+            for (name, about, _) in octomarch::BUILTIN_SCENES {
                 println!("{name:24} {about}");
             }
             Ok(())

@@ -4,9 +4,9 @@ use crate::Failure;
 use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool};
 use crate::load_scene;
 use crate::render_cmd::write_png;
-use octomarch::march::{MarchSettings, SettingValue};
-use octomarch::quality::{compare, error_image, plot_pareto, render_reference, settings_grid, shadow_psnr, sweep};
 use octomarch::{Outputs, RenderOptions, render};
+use octomarch::{SettingValue, Settings};
+use octomarch::{compare, error_image, plot_pareto, render_reference, settings_grid, shadow_psnr, sweep};
 use serde_json::json;
 use std::time::Instant;
 
@@ -81,7 +81,7 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
     std::fs::create_dir_all(dir).map_err(|e| Failure::input(format!("-o: cannot create {}: {e}", dir.display())))?;
     let all = pool(0)?;
     let opts = RenderOptions::new(w, h);
-    let grid = settings_grid(&scene.march);
+    let grid = settings_grid(&scene.settings());
     let bar = crate::progress::bar(grid.len() as u64, &format!("pareto {}", a.scene.scene), a.json);
     let (points, reference_ms) = all.install(|| {
         sweep(&scene, &opts, &grid, a.repeats, |done, total| {
@@ -91,10 +91,8 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
     });
     bar.finish_and_clear();
     eprintln!("pareto {}: {} settings swept", a.scene.scene, grid.len());
-    let article =
-        MarchSettings { min_dist: scene.march.min_dist, max_dist: scene.march.max_dist, ..MarchSettings::ARTICLE };
-    let default =
-        MarchSettings { min_dist: scene.march.min_dist, max_dist: scene.march.max_dist, ..MarchSettings::default() };
+    let article = Settings::ARTICLE.with_range_of(&scene.march);
+    let default = Settings::default().with_range_of(&scene.march);
     let mut csv = String::from(
         "epsilon_mode,epsilon,omega,max_steps,normals,step_cap,refine,bounds,cone,ms,steps_per_ray,psnr_db,hit_mismatch,depth_rel_rmse,max_abs_err,on_front,is_article,is_default\n",
     );
@@ -103,14 +101,14 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
         csv += &format!(
             "{},{},{},{},{},{},{},{},{},{:.4},{:.3},{:.3},{:.6},{:.3e},{:.4},{},{},{}\n",
             s["epsilon_mode"].as_str().unwrap_or(""),
-            p.settings.epsilon,
-            p.settings.omega,
-            p.settings.max_steps,
+            p.settings.march.epsilon,
+            p.settings.march.omega,
+            p.settings.march.max_steps,
             s["normals"].as_str().unwrap_or(""),
             s["step_cap"].as_str().unwrap_or(""),
-            p.settings.refine,
-            p.settings.bounds,
-            p.settings.cone,
+            p.settings.march.refine,
+            p.settings.march.bounds,
+            p.settings.march.cone,
             p.ms,
             p.steps_per_ray,
             db(p.error.psnr_db),
@@ -152,7 +150,7 @@ pub fn pareto(a: ParetoArgs) -> Result<(), Failure> {
         }
     }
     if a.json {
-        let row = |p: &octomarch::quality::ParetoPoint| {
+        let row = |p: &octomarch::ParetoPoint| {
             json!({"settings": settings_json(&p.settings), "ms": p.ms, "psnr_db": db(p.error.psnr_db),
                    "hit_mismatch": p.error.hit_mismatch, "depth_rel_rmse": p.error.depth_rel_rmse,
                    "steps_per_ray": p.steps_per_ray})
@@ -174,7 +172,7 @@ pub fn check(a: CheckArgs) -> Result<(), Failure> {
         return Err(Failure::input(format!("--samples: expected 1..=10000000, got {}", a.samples)));
     }
     let scene = load_scene(&a.scene, t)?;
-    let r = octomarch::quality::check(&scene.sdf, a.samples, 4096);
+    let r = octomarch::check(&scene.sdf, a.samples, 4096);
     if a.json {
         let v = json!({
             "scene": a.scene, "samples": r.samples, "nan": r.nan, "max_lipschitz": r.max_lipschitz,
@@ -205,11 +203,11 @@ pub fn check(a: CheckArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// March settings as a JSON object with the scene language's keys (the distance range left out:
-/// the sweep keeps the scene's).
-fn settings_json(s: &MarchSettings) -> serde_json::Value {
+/// Settings as a JSON object with the scene language's keys (the distance range left out: the
+/// sweep keeps the scene's).
+fn settings_json(s: &Settings) -> serde_json::Value {
     let mut m = serde_json::Map::new();
-    for key in MarchSettings::KEYS.iter().filter(|k| !matches!(**k, "min_dist" | "max_dist")) {
+    for key in Settings::KEYS.iter().filter(|k| !matches!(**k, "min_dist" | "max_dist")) {
         let v = match s.get(key) {
             Some(SettingValue::Number(n)) if *key == "max_steps" => json!(n as u32),
             Some(SettingValue::Number(n)) => json!(n),

@@ -72,14 +72,14 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
     let opts = RenderOptions::new(w, h).with_backend(backend).with_view(view).with_outputs(outputs);
     let mut frame = pool.install(|| octomarch::render(&scene, &opts));
     if error_view {
-        let reference = pool.install(|| octomarch::quality::render_reference(&scene, &opts));
-        let e = octomarch::quality::compare(&frame, &reference);
+        let reference = pool.install(|| octomarch::render_reference(&scene, &opts));
+        let e = octomarch::compare(&frame, &reference);
         eprintln!(
             "error view: hit mismatch {:.4} %, PSNR {:.1} dB (grey: colour error x8, red: missed surface, blue: phantom surface)",
             e.hit_mismatch * 100.0,
             e.psnr_db
         );
-        frame.rgba = octomarch::quality::error_image(&frame, &reference);
+        frame.rgba = octomarch::error_image(&frame, &reference);
     }
     write_png(&frame, &a.output)?;
     let s = &frame.stats;
@@ -108,7 +108,7 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
 /// `octomarch` with no arguments: the window on the default scene, or with no display the default
 /// scene rendered to `octomarch.png`.
 pub fn default_run() -> Result<(), Failure> {
-    if octomarch::window::display_available() {
+    if octomarch::display_available() {
         match crate::window_cmd::open_default() {
             Err(f) if f.code == 2 && f.message.starts_with("no display") => {
                 eprintln!("octomarch: {}", f.message);

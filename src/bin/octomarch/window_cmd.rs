@@ -2,7 +2,7 @@
 
 use crate::Failure;
 use crate::args::{WindowArgs, check_time, parse_size};
-use octomarch::window::{WindowConfig, WindowError, run as run_window};
+use octomarch::{WindowConfig, WindowError, run_window};
 use serde_json::json;
 
 fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, Failure> {
