@@ -27,9 +27,11 @@ fn random_scenes_match_the_reference() {
 }
 
 /// The harder mix (floors looked along, nested warps, thin shells, scales down to 0.01 on an
-/// axis). The goal is none over 1 % and at most 2 % of scenes over 0.1 %; not there yet (measured
-/// on these seeds: 1 over 1 %, 15 of 64 over 0.1 %, worst 2.2 %, mostly warps of unbounded or
-/// strongly scaled children whose rays still crawl to the step cap), so this holds the line.
+/// axis). The goal is none over 1 % and at most 2 % of scenes over 0.1 %; not there yet. Measured
+/// on these seeds: 2 of 64 over 0.1 %, 1 over 1 % (seed 1002, 1.6 %: a twist and a bend of an
+/// infinite repetition, whose rays crawl along its loose bound for hundreds of steps and end at
+/// the cap within 16 ε of nothing the reference finds); before hits became crossings (`PROBE`)
+/// and the step cap 2048, 15 over 0.1 % and worst 2.2 %. This holds the line.
 #[test]
 fn hard_random_scenes_stay_within_their_bounds() {
     let r = run(Mix::Hard, 1000..1064);
@@ -38,16 +40,14 @@ fn hard_random_scenes_stay_within_their_bounds() {
     eprintln!("hard: {} scenes, {over_01} over 0.1 %, {over_1} over 1 %, worst {:?}", r.len(), &r[..r.len().min(5)]);
     assert!(r.len() >= 50, "only {} seeds gave scenes", r.len());
     assert!(over_1 <= 1, "{over_1} hard scenes over 1 %: {:?}", &r[..over_1]);
-    assert!(over_01 <= 15, "{over_01} of {} hard scenes over 0.1 %", r.len());
-    assert!(r[0].0 <= 0.03, "worst hard scene {:?}", r[0]);
+    assert!(over_01 <= 2, "{over_01} of {} hard scenes over 0.1 %", r.len());
+    assert!(r[0].0 <= 0.02, "worst hard scene {:?}", r[0]);
 }
 
 /// The `differential` fuzz target's first finding (3 bytes, after 4 538 scenes): a 5 cm sphere
-/// two units out along every axis, bent and twisted, 0.19 % hit mismatch (its rays crawl through
-/// the warps' distortion to the step cap). Kept as a failing case until warps stop crawling:
-/// `cargo test --release --test differential -- --ignored`.
+/// two units out along every axis, bent and twisted, 0.19 % hit mismatch when rays that came
+/// within ε of it were hits; now that a hit is a crossing, the rays that pass by it are misses.
 #[test]
-#[ignore = "known failure: rays crawl through nested warps of a small far shape"]
 fn fuzz_finding_small_shape_under_twist_and_bend() {
     octomarch::fuzzing::differential::differential_property(&[0x28, 0x6b, 0x0a]);
 }
@@ -67,4 +67,19 @@ fn reference_rays_past_the_first_cap_march_on() {
     assert!(past_first > 0, "no reference ray passed the first cap: the test scene no longer tests marching on");
     assert_eq!(unresolved, 0, "reference rays left unresolved at the final cap");
     assert_eq!(frame.stats.exhausted, 0);
+}
+
+/// Plain seeds that failed before hits became crossings and the cap grew to 2048 steps: 95, a
+/// twisted plane whose far rays crawl within ε of a surface they never reach (2.2 % hit mismatch,
+/// every one a capped ray made a hit); 147, a bent blend of a repeated torus (0.64 %); 181, a
+/// blend of tori whose rays pass a thin rim within ε (0.29 %).
+#[test]
+fn rays_that_only_pass_close_by_are_misses() {
+    for seed in [95, 147, 181] {
+        let data = seed_bytes(seed);
+        let scene =
+            arbitrary_scene(&mut arbitrary::Unstructured::new(&data), Mix::Plain).expect("the seed gives a scene");
+        let e = differential(&scene);
+        assert!(e.hit_mismatch_resolved <= 0.001, "seed {seed}: {:.3} %", e.hit_mismatch_resolved * 100.0);
+    }
 }

@@ -16,8 +16,8 @@ pub use settings::{EpsilonMode, MarchSettings, SettingsError, StepCap};
 pub use stream::march_stream;
 pub use tile::{Strategy, TileCost, TileMarcher};
 
-pub use state::CAP_HIT_FACTOR;
 use state::LaneState;
+pub use state::{CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, PROBE};
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
@@ -48,6 +48,9 @@ pub struct MarchParams<T> {
     /// never): eight-wide steps for one or two lanes waste the rest, and the renderer finishes
     /// such lanes one at a time instead. They come back marked pending in the march result.
     pub handoff: u32,
+    /// The step after which a ray still marching is checked for a surface it grazes ahead (0 =
+    /// never; see [`GRAZING_CHECK`]), counted from this march's start.
+    pub grazing_check: u32,
 }
 
 impl<T: Real> MarchParams<T> {
@@ -65,6 +68,7 @@ impl<T: Real> MarchParams<T> {
             refine: s.refine,
             bisect: 0,
             handoff: 0,
+            grazing_check: if s.step_cap == StepCap::Best && s.max_steps > GRAZING_CHECK { GRAZING_CHECK } else { 0 },
         }
     }
     /// The hit threshold at distance `t`.
@@ -115,12 +119,16 @@ pub fn march<T: Real>(
         }
         s.step(f(&(*origin + *dir * s.t)), m);
         evals += 1;
+        if evals == m.grazing_check {
+            evals += s.check_grazing(f, (origin, dir), m);
+        }
         // Only while steps remain: a lane has taken at most `evals` steps, so it can go on.
         if m.handoff > 0
             && evals >= 4
             && evals < m.max_steps
             && T::bitmask(s.active).count_ones() <= m.handoff
             && T::any(s.active)
+            && s.can_hand_off(m)
         {
             let mut t = s.safe_t();
             if (m.refine || m.bisect > 0) && T::any(s.hit) {

@@ -99,7 +99,7 @@ impl Default for MarchSettings {
     /// candidate, one refinement step, bounds clipping and the cone pre-pass.
     fn default() -> Self {
         MarchSettings {
-            max_steps: 512,
+            max_steps: 2048,
             epsilon: 0.003,
             epsilon_mode: EpsilonMode::Pixel,
             min_dist: 0.0,

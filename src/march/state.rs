@@ -12,6 +12,26 @@ use crate::lanes::{Real, V3};
 /// must not become a hit.
 pub const CAP_HIT_FACTOR: f64 = 16.0;
 
+/// With refinement on, a ray that comes within ε(t) of a surface is not stopped there: it probes
+/// this many ε(t) past its safe step, and is a hit only where the probe lands inside (the ray
+/// crosses the surface; refinement then puts the hit on it). A ray that only passes close by a
+/// thin sheet or a grazed rim, and leaves it, is not a hit, whatever its distance bound says; and
+/// a ray that crawls along a loose bound within ε of nothing advances at least this much a step.
+pub const PROBE: f64 = 0.25;
+
+/// Each further probe in a row reaches twice as far, up to this many ε(t): a ray that runs along
+/// a surface within ε of it (at a silhouette) is past it in a few probes instead of crawling.
+pub const PROBE_MAX: f64 = 4.0;
+
+/// With refinement on, a ray this close to a surface (in hit thresholds ε(t)) is a hit without a
+/// probe: it has all but converged on the surface.
+pub const CONVERGED: f64 = 0.125;
+
+/// Steps after which, with [`StepCap::Best`], a ray still marching is checked for a surface it
+/// grazes ahead (and closed on it), so that grazed floors and horizons cost what they cost under a
+/// cap of this many steps while rays that crawl along loose bounds get the whole cap.
+pub const GRAZING_CHECK: u32 = 512;
+
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LaneState<T: Real> {
@@ -29,12 +49,20 @@ pub(crate) struct LaneState<T: Real> {
     pub exhausted: T::Mask,
     /// Current over-relaxation factor (ω, or 1 after an overshoot).
     w: T,
-    /// Distance at the last accepted point, and the step taken from it (ESO's overlap test).
+    /// Distance at the last accepted point, and the step taken from it (ESO's overlap test;
+    /// 0 after a probe or an undone step).
     prev_d: T,
     prev_step: T,
+    /// The step taken from the last accepted point, probe or not (the cap's extrapolation).
+    last_step: T,
     /// Smallest `d/t` seen and where: the best candidate at the step cap.
     best_err: T,
     best_t: T,
+    /// Lanes whose current point is a probe (see [`PROBE`]), and the safe point it was taken from.
+    probing: T::Mask,
+    probe_from: T,
+    /// How far the next probe reaches past the safe step, in ε(t).
+    reach: T,
 }
 
 impl<T: Real> LaneState<T> {
@@ -51,8 +79,12 @@ impl<T: Real> LaneState<T> {
             w: T::splat(m.omega),
             prev_d: T::zero(),
             prev_step: T::zero(),
+            last_step: T::zero(),
             best_err: T::splat(f64::INFINITY),
             best_t: t0,
+            probing: T::mask_splat(false),
+            probe_from: t0,
+            reach: T::splat(PROBE),
         }
     }
 
@@ -69,8 +101,12 @@ impl<T: Real> LaneState<T> {
         self.w = T::select(fresh, T::splat(m.omega), self.w);
         self.prev_d = T::select(fresh, zero, self.prev_d);
         self.prev_step = T::select(fresh, zero, self.prev_step);
+        self.last_step = T::select(fresh, zero, self.last_step);
         self.best_err = T::select(fresh, T::splat(f64::INFINITY), self.best_err);
         self.best_t = T::select(fresh, t0, self.best_t);
+        self.probing = self.probing & !fresh;
+        self.probe_from = T::select(fresh, t0, self.probe_from);
+        self.reach = T::select(fresh, T::splat(PROBE), self.reach);
     }
 
     /// One step of every active lane, `d` being the distance at its current point: a hit if
@@ -98,23 +134,38 @@ impl<T: Real> LaneState<T> {
             self.best_err = T::select(better, err, self.best_err);
             self.best_t = T::select(better, self.t, self.best_t);
         }
-        let h = ok & d.lt(m.epsilon(self.t));
+        let eps = m.epsilon(self.t);
+        let (h, step, probe) = if m.refine {
+            // A hit is a crossing (a probe that lands inside: the hit is the point it was taken
+            // from) or a point that has all but converged on the surface.
+            let crossed = ok & self.probing & d.le(zero);
+            let converged = ok & d.lt(eps * T::splat(CONVERGED));
+            let h = crossed | converged;
+            self.t = T::select(h & self.probing, self.probe_from, self.t);
+            let probe = ok & !h & d.lt(eps);
+            self.probing = probe;
+            self.probe_from = T::select(probe, self.t, self.probe_from);
+            let step = T::select(probe, d + eps * self.reach, self.w * d);
+            self.reach = T::select(probe, (self.reach + self.reach).min(T::splat(PROBE_MAX)), T::splat(PROBE));
+            (h, step, probe)
+        } else {
+            (ok & d.lt(eps), self.w * d, T::mask_splat(false))
+        };
         self.hit = self.hit | h;
         ok = ok & !h;
-        let step = self.w * d;
         self.prev_d = T::select(ok, d, self.prev_d);
-        self.prev_step = T::select(ok, step, self.prev_step);
+        // A probe is not an over-relaxed step: the overlap test must not undo it.
+        self.prev_step = T::select(ok, T::select(probe, zero, step), self.prev_step);
+        self.last_step = T::select(ok, step, self.last_step);
         self.t = T::select(ok, self.t + step, self.t);
         self.active = active & !h & !(ok & self.t.ge(self.t1));
     }
 
     /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet
     /// evaluations spent. With [`StepCap::Best`] the best candidate becomes a hit only if it is
-    /// one, within [`CAP_HIT_FACTOR`] hit thresholds of the surface. A ray that grazes a surface
-    /// closes in on it geometrically, too slowly for any cap; so where the last two distances,
-    /// extrapolated linearly, reach zero before the ray's end, the point just past that root is
-    /// evaluated, and if it is inside, the sign change is bisected onto the surface: a hit (a sign
-    /// change along the ray is a surface the ray really crosses). Every other capped ray is a miss.
+    /// one, within [`CAP_HIT_FACTOR`] hit thresholds of the surface; the others are closed on a
+    /// grazed surface where one lies ahead ([`close_grazing`](Self::close_grazing)). Every other
+    /// capped ray is a miss.
     #[inline]
     pub fn retire_capped(&mut self, f: &Eval<T>, ray: (&V3<T>, &V3<T>), capped: T::Mask, m: &MarchParams<T>) -> u32 {
         self.active = self.active & !capped;
@@ -127,19 +178,54 @@ impl<T: Real> LaneState<T> {
         let last_t = self.t;
         self.t = T::select(near, self.best_t, self.t);
         self.hit = self.hit | near;
-        let grazing = capped & !near & self.prev_step.gt(T::zero());
-        if !T::any(grazing) {
+        self.close_grazing(f, ray, capped & !near, last_t, m).0
+    }
+
+    /// Closes the lanes still marching after [`MarchParams::grazing_check`] steps on the surface
+    /// they graze, where one lies ahead; the others march on. Returns the packet evaluations spent.
+    #[inline]
+    pub fn check_grazing(&mut self, f: &Eval<T>, ray: (&V3<T>, &V3<T>), m: &MarchParams<T>) -> u32 {
+        if m.grazing_check == 0 {
             return 0;
+        }
+        let check = T::splat(m.grazing_check as f64);
+        let due = self.active & self.steps.ge(check) & self.steps.lt(check + T::one());
+        if !T::any(due) {
+            return 0;
+        }
+        let (evals, closed) = self.close_grazing(f, ray, due, self.t, m);
+        self.active = self.active & !closed;
+        evals
+    }
+
+    /// A ray that grazes a surface closes in on it geometrically, too slowly for any cap; so
+    /// where the last two distances of a lane of `lanes` (its next point `last_t`), extrapolated
+    /// linearly, reach zero before the ray's end, the point just past that root is evaluated, and
+    /// if it is inside, the sign change is bisected onto the surface: a hit (a sign change along
+    /// the ray is a surface the ray really crosses). Returns the evaluations and the lanes hit.
+    #[inline]
+    fn close_grazing(
+        &mut self,
+        f: &Eval<T>,
+        ray: (&V3<T>, &V3<T>),
+        lanes: T::Mask,
+        last_t: T,
+        m: &MarchParams<T>,
+    ) -> (u32, T::Mask) {
+        let none = T::mask_splat(false);
+        let grazing = lanes & self.last_step.gt(T::zero());
+        if !T::any(grazing) {
+            return (0, none);
         }
         let (origin, dir) = ray;
         let at = |t: T| f(&(*origin + *dir * t));
         let d_last = at(last_t);
-        let slope = (self.prev_d - d_last) / self.prev_step;
+        let slope = (self.prev_d - d_last) / self.last_step;
         let root = last_t + d_last / slope.max(T::splat(1e-30));
         let beyond = root + (root - last_t) * T::splat(0.25) + m.epsilon(root);
         let tried = grazing & slope.gt(T::zero()) & d_last.gt(T::zero()) & beyond.lt(self.t1);
         if !T::any(tried) {
-            return 1;
+            return (1, none);
         }
         let bracket = tried & at(beyond).lt(T::zero());
         let mut evals = 2;
@@ -158,13 +244,23 @@ impl<T: Real> LaneState<T> {
             self.t = T::select(bracket, lo, self.t);
             self.hit = self.hit | bracket;
         }
-        evals
+        (evals, bracket)
     }
 
-    /// The last point known safe for the active lanes (after an over-relaxed step `t` may lie
-    /// beyond it): where a lane handed to another marcher resumes.
+    /// Whether the active lanes can be handed to another marcher now, which starts them afresh
+    /// from [`safe_t`](Self::safe_t): none is in the middle of a run of probes, and none has
+    /// dropped its over-relaxation (state a fresh march would not know, and which decides where
+    /// a ray that runs along a surface ends).
+    #[inline]
+    pub fn can_hand_off(&self, m: &MarchParams<T>) -> bool {
+        !T::any(self.active & (self.probing | self.w.lt(T::splat(m.omega))))
+    }
+
+    /// The last point known safe for the active lanes (after an over-relaxed step or a probe `t`
+    /// may lie beyond it): where a lane handed to another marcher resumes.
     #[inline]
     pub fn safe_t(&self) -> T {
-        T::select(self.active & self.prev_step.gt(T::zero()), self.t - self.prev_step + self.prev_d, self.t)
+        let relaxed = T::select(self.prev_step.gt(T::zero()), self.t - self.prev_step + self.prev_d, self.t);
+        T::select(self.active, T::select(self.probing, self.probe_from, relaxed), self.t)
     }
 }

@@ -56,7 +56,7 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
         if !T::any(s.active) {
             break;
         }
-        if next >= batch.queued && T::bitmask(s.active).count_ones() <= m.handoff {
+        if next >= batch.queued && T::bitmask(s.active).count_ones() <= m.handoff && s.can_hand_off(m) {
             // The queue is empty and one or two lanes are left: eight-wide steps for them would
             // waste the rest, so they go back to the caller from their last safe point.
             let live = T::bitmask(s.active);
@@ -70,6 +70,7 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
         }
         s.step(f(&(*origin + dir * s.t)), m);
         stats.evals += 1;
+        stats.evals += s.check_grazing(f, (origin, &dir), m);
         let capped = s.active & s.steps.ge(max_steps);
         if T::any(capped) {
             stats.evals += s.retire_capped(f, (origin, &dir), capped, m);
