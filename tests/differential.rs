@@ -83,3 +83,13 @@ fn rays_that_only_pass_close_by_are_misses() {
         assert!(e.hit_mismatch_resolved <= 0.001, "seed {seed}: {:.3} %", e.hit_mismatch_resolved * 100.0);
     }
 }
+
+/// The `differential` fuzz target's second finding (1 byte, at once after hits became
+/// crossings): a sphere minus itself, whose distance `|d|` touches zero on the sphere and is
+/// never negative. Rays that probed past it saw no crossing and went on (0.77 % against the
+/// reference, whose rays converge onto it); a probe whose sphere and its origin's leave a gap now
+/// looks into it.
+#[test]
+fn fuzz_finding_a_surface_the_distance_only_touches() {
+    octomarch::fuzzing::differential::differential_property(&[0x8a]);
+}

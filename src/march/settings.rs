@@ -38,7 +38,9 @@ pub struct MarchSettings {
     pub omega: f64,
     /// What a ray still marching at the step cap becomes.
     pub step_cap: StepCap,
-    /// One more sphere-tracing step after each hit (moves hits onto the surface).
+    /// Hits are crossings, confirmed by a probe past the surface (see [`PROBE`](super::PROBE)),
+    /// and each takes one more sphere-tracing step onto the surface. Off: the article's hit
+    /// test, `d < ε`.
     pub refine: bool,
     /// Start every ray where the cone of its 8×8-pixel sub-tile stopped (not in the article).
     pub cone: bool,
@@ -95,8 +97,9 @@ impl MarchSettings {
 
 impl Default for MarchSettings {
     /// octomarch's defaults, picked on the front that `octomarch pareto part6` measured (README):
-    /// ε = 0.003 of the pixel footprint, ω = 1.2 with the fallback, 512 steps keeping the best
-    /// candidate, one refinement step, bounds clipping and the cone pre-pass.
+    /// ε = 0.003 of the pixel footprint, ω = 1.2 with the fallback, 2048 steps keeping the best
+    /// candidate (rays still marching at 512 checked for a grazed surface), hits confirmed as
+    /// crossings and refined, bounds clipping and the cone pre-pass.
     fn default() -> Self {
         MarchSettings {
             max_steps: 2048,

@@ -61,8 +61,13 @@ pub(crate) struct LaneState<T: Real> {
     /// Lanes whose current point is a probe (see [`PROBE`]), and the safe point it was taken from.
     probing: T::Mask,
     probe_from: T,
+    /// The distance where the probe was taken from.
+    probe_d: T,
     /// How far the next probe reaches past the safe step, in ε(t).
     reach: T,
+    /// Lanes whose current point is a look into a probe's gap, and the probe it returns to.
+    looking: T::Mask,
+    look_from: T,
 }
 
 impl<T: Real> LaneState<T> {
@@ -84,7 +89,10 @@ impl<T: Real> LaneState<T> {
             best_t: t0,
             probing: T::mask_splat(false),
             probe_from: t0,
+            probe_d: T::zero(),
             reach: T::splat(PROBE),
+            looking: T::mask_splat(false),
+            look_from: t0,
         }
     }
 
@@ -107,6 +115,9 @@ impl<T: Real> LaneState<T> {
         self.probing = self.probing & !fresh;
         self.probe_from = T::select(fresh, t0, self.probe_from);
         self.reach = T::select(fresh, T::splat(PROBE), self.reach);
+        self.probe_d = T::select(fresh, zero, self.probe_d);
+        self.looking = self.looking & !fresh;
+        self.look_from = T::select(fresh, t0, self.look_from);
     }
 
     /// One step of every active lane, `d` being the distance at its current point: a hit if
@@ -135,28 +146,48 @@ impl<T: Real> LaneState<T> {
             self.best_t = T::select(better, self.t, self.best_t);
         }
         let eps = m.epsilon(self.t);
-        let (h, step, probe) = if m.refine {
-            // A hit is a crossing (a probe that lands inside: the hit is the point it was taken
-            // from) or a point that has all but converged on the surface.
-            let crossed = ok & self.probing & d.le(zero);
-            let converged = ok & d.lt(eps * T::splat(CONVERGED));
-            let h = crossed | converged;
-            self.t = T::select(h & self.probing, self.probe_from, self.t);
-            let probe = ok & !h & d.lt(eps);
+        let (h, step, aside) = if m.refine {
+            let close = d.lt(eps * T::splat(CONVERGED));
+            let (probed, looked) = (ok & self.probing, ok & self.looking);
+            // A look that finds the surface is a hit there; one that does not sends the ray back
+            // to the probe it came from.
+            let look_hit = looked & close;
+            let look_miss = looked & !close;
+            // A probe inside or on the surface: a crossing, the hit is where it was taken from.
+            let crossed = probed & (d.le(zero) | close);
+            // A probe outside whose unbounding sphere and its origin's leave a gap: something may
+            // lie between (a sheet thinner than the probe's reach, a surface the distance only
+            // touches), so the next point is the gap's lowest point.
+            let span = self.t - self.probe_from;
+            let gap = probed & !crossed & (self.probe_d + d).lt(span);
+            let to_gap = (self.probe_d - d - span) * T::splat(0.5);
+            // Every other point, a probe that stayed outside included, is an ordinary one.
+            let plain = ok & !looked & !crossed & !gap;
+            let converged = plain & close;
+            let h = look_hit | crossed | converged;
+            self.t = T::select(crossed, self.probe_from, self.t);
+            let probe = plain & !converged & d.lt(eps);
+            let back = self.look_from - self.t;
+            self.looking = gap;
+            self.look_from = T::select(gap, self.t, self.look_from);
             self.probing = probe;
             self.probe_from = T::select(probe, self.t, self.probe_from);
-            let step = T::select(probe, d + eps * self.reach, self.w * d);
-            self.reach = T::select(probe, (self.reach + self.reach).min(T::splat(PROBE_MAX)), T::splat(PROBE));
-            (h, step, probe)
+            self.probe_d = T::select(probe, d, self.probe_d);
+            let aside = probe | gap | look_miss;
+            let step =
+                T::select(gap, to_gap, T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)));
+            let doubled = (self.reach + self.reach).min(T::splat(PROBE_MAX));
+            self.reach = T::select(probe, doubled, T::select(gap | look_miss, self.reach, T::splat(PROBE)));
+            (h, step, aside)
         } else {
             (ok & d.lt(eps), self.w * d, T::mask_splat(false))
         };
         self.hit = self.hit | h;
         ok = ok & !h;
         self.prev_d = T::select(ok, d, self.prev_d);
-        // A probe is not an over-relaxed step: the overlap test must not undo it.
-        self.prev_step = T::select(ok, T::select(probe, zero, step), self.prev_step);
-        self.last_step = T::select(ok, step, self.last_step);
+        // Probes and looks are not over-relaxed steps: the overlap test must not undo them.
+        self.prev_step = T::select(ok, T::select(aside, zero, step), self.prev_step);
+        self.last_step = T::select(ok & step.gt(zero), step, self.last_step);
         self.t = T::select(ok, self.t + step, self.t);
         self.active = active & !h & !(ok & self.t.ge(self.t1));
     }
@@ -253,7 +284,7 @@ impl<T: Real> LaneState<T> {
     /// a ray that runs along a surface ends).
     #[inline]
     pub fn can_hand_off(&self, m: &MarchParams<T>) -> bool {
-        !T::any(self.active & (self.probing | self.w.lt(T::splat(m.omega))))
+        !T::any(self.active & (self.probing | self.looking | self.w.lt(T::splat(m.omega))))
     }
 
     /// The last point known safe for the active lanes (after an over-relaxed step or a probe `t`
