@@ -93,3 +93,15 @@ fn rays_that_only_pass_close_by_are_misses() {
 fn fuzz_finding_a_surface_the_distance_only_touches() {
     octomarch::fuzzing::differential::differential_property(&[0x8a]);
 }
+
+/// The `differential` fuzz target's third finding (5 bytes, after 6 794 scenes, 44 s): three
+/// 5 cm spheres three units out, under three twists of k = −3. 0.27 % hit mismatch (3.1 % before
+/// hits became crossings): the twists' bound is hundreds of times below the distance out there,
+/// and rays that crawl to the step cap are decided by the 16-ε rule. Kept as a failing case until
+/// warps get a bound that does not shrink with the radius:
+/// `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: rays crawl under nested twists of small far shapes"]
+fn fuzz_finding_small_shapes_under_three_twists() {
+    octomarch::fuzzing::differential::differential_property(&[0xee, 0x28, 0xee, 0x83, 0x7a]);
+}

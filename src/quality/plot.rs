@@ -69,7 +69,7 @@ fn draw(
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(64)
-            .build_cartesian_2d((lo..hi).log_scale(), yr)?;
+            .build_cartesian_2d((lo..hi).log_scale().with_key_points(log_ticks(lo, hi)), yr)?;
         chart
             .configure_mesh()
             .x_desc("ms per frame (log scale)")
@@ -106,10 +106,37 @@ fn draw(
     Ok(())
 }
 
+/// Ticks for a log axis over `[lo, hi]`: 1, 2 and 5 of each decade, or every digit where that
+/// gives fewer than four (plotters' own log ticks are powers of ten only, so a sweep between 1.3
+/// and 4.5 ms had none).
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let decades = lo.log10().floor() as i32..=hi.log10().ceil() as i32;
+    let ticks = |digits: &[f64]| -> Vec<f64> {
+        decades
+            .clone()
+            .flat_map(|e| digits.iter().map(move |m| m * 10f64.powi(e)))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
+    };
+    let sparse = ticks(&[1.0, 2.0, 5.0]);
+    if sparse.len() >= 4 { sparse } else { ticks(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]) }
+}
+
 /// A tick label with three significant digits and no trailing zeros (log-scale ticks such as
 /// 0.30000000000000004 otherwise print in full).
 fn tick(v: f64) -> String {
     let decimals = (2 - v.abs().max(1e-9).log10().floor() as i32).max(0) as usize;
     let text = format!("{v:.decimals$}");
     if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_string() } else { text }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::log_ticks;
+
+    #[test]
+    fn log_axes_get_ticks_inside_their_range() {
+        assert_eq!(log_ticks(1.09, 5.6), vec![2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(log_ticks(0.8, 120.0), vec![1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]);
+    }
 }
