@@ -99,8 +99,8 @@ pub struct MarchResult<T: Real> {
 /// Marches rays `origin + t·dir` for `t` in `[t0, t1)`, lanes in `active` only, all lanes of
 /// the packet together until the last one stops (see `LaneState::step` for one step).
 ///
-/// At the cap, [`StepCap::Best`] keeps the point of smallest `d/t` seen if it lies within a
-/// pixel's footprint of the surface.
+/// At the cap, [`StepCap::Best`] keeps the point of smallest `d/t` seen if it lies within
+/// [`CAP_HIT_FACTOR`] hit thresholds of the surface, or closes a grazing ray on the surface ahead.
 #[inline]
 pub fn march<T: Real>(
     f: &Eval<T>,

@@ -120,11 +120,12 @@ impl<T: Real> LaneState<T> {
         self.look_from = T::select(fresh, t0, self.look_from);
     }
 
-    /// One step of every active lane, `d` being the distance at its current point: a hit if
-    /// `d < ε(t)`; otherwise advance by `ω·d`, a miss once `t ≥ t1`. With ω > 1 (Enhanced Sphere
-    /// Tracing, Keinert et al. 2014) a step that overshot — the unbounding spheres of two
-    /// consecutive points no longer overlap — is undone back to the last safe point and that lane
-    /// continues with ω = 1.
+    /// One step of every active lane, `d` being the distance at its current point. Without
+    /// refinement (the article's rule) a hit if `d < ε(t)`; with it, a hit only as a crossing or
+    /// all but converged (see [`PROBE`], [`CONVERGED`]). Otherwise advance by `ω·d`, a miss once
+    /// `t ≥ t1`. With ω > 1 (Enhanced Sphere Tracing, Keinert et al. 2014) a step that overshot —
+    /// the unbounding spheres of two consecutive points no longer overlap — is undone back to the
+    /// last safe point and that lane continues with ω = 1.
     #[inline]
     pub fn step(&mut self, d: T, m: &MarchParams<T>) {
         let (zero, one) = (T::zero(), T::one());
