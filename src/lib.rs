@@ -10,7 +10,7 @@
 //! ([`Sdf::union`], [`Sdf::smooth_union`], …), rigid transforms, scales and domain warps. Every
 //! builder checks its numbers and returns an [`SdfError`] for NaN, negative or zero sizes. A
 //! [`Scene`] adds the [`Camera`], [`Lighting`], background and [`MarchSettings`]; with the
-//! `script` feature, [`load_scene`] and [`run_script`] build one from the Rhai scene language.
+//! `script` feature, `load_scene` and `run_script` build one from the Rhai scene language.
 //!
 //! ```
 //! use octomarch::{Camera, Material, Scene, cube, dvec3, sphere};
@@ -122,7 +122,7 @@
 //! ## Features
 //!
 //! The core needs no optional feature; `script` (the Rhai scene language and the built-in
-//! scenes), `window`, `plot`, `serde`, `cli` (the binary) and `fuzzing` (the [`fuzzing`] module)
+//! scenes), `window`, `plot`, `serde`, `cli` (the binary) and `fuzzing` (the `octomarch::fuzzing` module)
 //! add the rest (see the README).
 //!
 //! Build with `-C target-cpu=native` (see the README): `wide` picks its SIMD instructions at
