@@ -5,9 +5,7 @@ mod common;
 
 use common::{Rng, catalogue};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use octomarch::compile;
-use octomarch::simplify;
-use octomarch::{V3, Vec3x8, f32x8};
+use octomarch::{V3, Vec3x8, compile, f32x8, simplify};
 use std::hint::black_box;
 use std::time::Duration;
 

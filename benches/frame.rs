@@ -2,8 +2,7 @@
 //! (4×2 packets), each on one thread so the ratio is the SIMD speed-up; throughput in rays.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use octomarch::{Frame, RenderOptions, f32x8, load_scene};
-use octomarch::{Prepared, thread_pool};
+use octomarch::{Frame, Prepared, RenderOptions, f32x8, load_scene, thread_pool};
 use std::time::Duration;
 
 const PARTS: [(&str, f64); 6] =

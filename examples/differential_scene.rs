@@ -3,8 +3,7 @@
 //! SEED [hard] [WxH]` writes `diff_SEED.png` (fast path) and `diff_SEED_error.png`.
 
 use octomarch::fuzzing::differential::{Mix, arbitrary_scene};
-use octomarch::{Outputs, RenderOptions, render};
-use octomarch::{compare, error_image, render_reference};
+use octomarch::{Outputs, RenderOptions, compare, error_image, render, render_reference};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -3,9 +3,7 @@
 //!
 //! `cargo run --release --example packets`
 
-use octomarch::simplify;
-use octomarch::{PacketSdf, ScalarSdf, compile};
-use octomarch::{V3, Vec3x8, dvec3, f32x8, sphere, torus};
+use octomarch::{PacketSdf, ScalarSdf, V3, Vec3x8, compile, dvec3, f32x8, simplify, sphere, torus};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let shape = simplify(&torus(1.0, 0.3)?.rotate_x(0.4)?.smooth_union(&sphere(0.5)?, 0.3)?);

@@ -2,8 +2,7 @@
 //!
 //! `cargo run --release --example profile_frame -- [SCENE] [WxH] [TIME] [FRAMES]`
 
-use octomarch::{Frame, RenderOptions, SimdLanes, load_scene};
-use octomarch::{Prepared, thread_pool};
+use octomarch::{Frame, Prepared, RenderOptions, SimdLanes, load_scene, thread_pool};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();

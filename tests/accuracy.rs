@@ -3,9 +3,7 @@
 
 mod common;
 
-use octomarch::Settings;
-use octomarch::{Outputs, RenderOptions, load_scene, render};
-use octomarch::{compare, render_reference};
+use octomarch::{Outputs, RenderOptions, Settings, compare, load_scene, render, render_reference};
 
 const PARTS: [(&str, f64); 6] =
     [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];

@@ -5,9 +5,7 @@
 mod common;
 
 use common::{Rng, catalogue};
-use octomarch::simplify;
-use octomarch::{DVec3, Pair, Real, V3, f32x8, f32x16};
-use octomarch::{Eval, compile};
+use octomarch::{DVec3, Eval, Pair, Real, V3, compile, f32x8, f32x16, simplify};
 
 const POINTS: usize = 10_000;
 

@@ -4,8 +4,7 @@
 mod common;
 
 use common::{hit_mismatch, psnr};
-use octomarch::Prepared;
-use octomarch::{Backend, Frame, Outputs, RenderOptions, load_scene, render};
+use octomarch::{Backend, Frame, Outputs, Prepared, RenderOptions, load_scene, render};
 
 const PARTS: [(&str, f64); 6] =
     [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];

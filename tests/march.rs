@@ -8,10 +8,10 @@
 mod common;
 
 use common::catalogue;
-use octomarch::compile;
-use octomarch::{BATCH, MarchParams, MarchSettings, RayBatch, StepCap, Strategy, TileMarcher};
-use octomarch::{Camera, DVec3, Pair, Real, V3, f32x8, f32x16};
-use octomarch::{Sdf, simplify};
+use octomarch::{
+    BATCH, Camera, DVec3, MarchParams, MarchSettings, Pair, RayBatch, Real, Sdf, StepCap, Strategy, TileMarcher, V3,
+    compile, f32x8, f32x16, simplify,
+};
 
 /// Outcome of one ray: hit, exhausted, steps, t.
 type Outcome = (bool, bool, u32, f64);

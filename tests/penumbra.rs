@@ -5,11 +5,10 @@
 mod common;
 
 use common::{Rng, catalogue};
-use octomarch::compile;
-use octomarch::shadow_psnr;
-use octomarch::simplify;
-use octomarch::{DVec3, RenderOptions, V3, load_scene};
-use octomarch::{PENUMBRA_TOLERANCE, ShadowRays, penumbra_reference, soft_shadow};
+use octomarch::{
+    DVec3, PENUMBRA_TOLERANCE, RenderOptions, ShadowRays, V3, compile, load_scene, penumbra_reference, shadow_psnr,
+    simplify, soft_shadow,
+};
 
 /// The model's minimum by brute force: `k·f/t` every 10⁻⁴ along the ray (an upper bound of
 /// the true minimum, close to it).

@@ -4,9 +4,7 @@
 mod common;
 
 use common::{EXACT, Rng, catalogue};
-use octomarch::compile;
-use octomarch::simplify;
-use octomarch::{DVec3, V3, cube, cylinder, dvec3, plane, sphere, torus};
+use octomarch::{DVec3, V3, compile, cube, cylinder, dvec3, plane, simplify, sphere, torus};
 
 fn f64_eval(s: &octomarch::Sdf) -> impl Fn(DVec3) -> f64 + use<> {
     let f = compile::<f64>(&simplify(s));

@@ -1,10 +1,8 @@
 //! The scene language: every vocabulary item, and the errors of bad scripts.
 
-use octomarch::ScriptLimits;
-use octomarch::compile;
-use octomarch::simplify;
-use octomarch::{DVec3, Material, Scene, V3, dvec3, run_script};
-use octomarch::{EpsilonMode, NormalMode};
+use octomarch::{
+    DVec3, EpsilonMode, Material, NormalMode, Scene, ScriptLimits, V3, compile, dvec3, run_script, simplify,
+};
 
 fn scene(src: &str) -> Scene {
     run_script(src, "test.rhai", 0.0, ScriptLimits::default()).unwrap_or_else(|e| panic!("{src}: {e}"))

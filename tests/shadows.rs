@@ -5,10 +5,7 @@
 mod common;
 
 use common::{Rng, catalogue};
-use octomarch::simplify;
-use octomarch::{DVec3, Real, SimdLanes, V3};
-use octomarch::{Eval, compile};
-use octomarch::{ShadowRays, soft_shadow};
+use octomarch::{DVec3, Eval, Real, ShadowRays, SimdLanes, V3, compile, simplify, soft_shadow};
 
 /// The soft shadow with every sample evaluated, masked per lane, written out again as the
 /// oracle: Inigo Quilez's `min k·d/t` over steps of `d` clamped to `[10⁻³, max(0.5, t/5)]`, at

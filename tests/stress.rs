@@ -3,8 +3,7 @@
 
 mod common;
 
-use octomarch::{Outputs, RenderOptions, load_scene, render};
-use octomarch::{compare, render_reference};
+use octomarch::{Outputs, RenderOptions, compare, load_scene, render, render_reference};
 
 /// (scene, largest hit mismatch, smallest PSNR in dB, why the bound is what it is)
 const CASES: &[(&str, f64, f64, &str)] = &[

@@ -5,8 +5,7 @@
 use crate::Failure;
 use crate::args::{BenchArgs, check_time, parse_size, pool};
 use crate::load_scene;
-use octomarch::Prepared;
-use octomarch::{Frame, Phase, RenderOptions, SimdLanes, Stats};
+use octomarch::{Frame, Phase, Prepared, RenderOptions, SimdLanes, Stats};
 use serde_json::{Value, json};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;

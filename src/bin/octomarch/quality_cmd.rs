@@ -4,9 +4,10 @@ use crate::Failure;
 use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool};
 use crate::load_scene;
 use crate::render_cmd::write_png;
-use octomarch::{Outputs, RenderOptions, render};
-use octomarch::{SettingValue, Settings};
-use octomarch::{compare, error_image, plot_pareto, render_reference, settings_grid, shadow_psnr, sweep};
+use octomarch::{
+    Outputs, RenderOptions, SettingValue, Settings, compare, error_image, plot_pareto, render, render_reference,
+    settings_grid, shadow_psnr, sweep,
+};
 use serde_json::json;
 use std::time::Instant;
 
