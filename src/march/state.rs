@@ -288,11 +288,11 @@ impl<T: Real> LaneState<T> {
         !T::any(self.active & (self.probing | self.looking | self.w.lt(T::splat(m.omega))))
     }
 
-    /// The last point known safe for the active lanes (after an over-relaxed step or a probe `t`
-    /// may lie beyond it): where a lane handed to another marcher resumes.
+    /// The last point known safe for the active lanes (after an over-relaxed step `t` may lie
+    /// beyond it): where a lane handed to another marcher resumes. Only asked when
+    /// [`can_hand_off`](Self::can_hand_off), so no lane stands at a probe or a look.
     #[inline]
     pub fn safe_t(&self) -> T {
-        let relaxed = T::select(self.prev_step.gt(T::zero()), self.t - self.prev_step + self.prev_d, self.t);
-        T::select(self.active, T::select(self.probing, self.probe_from, relaxed), self.t)
+        T::select(self.active & self.prev_step.gt(T::zero()), self.t - self.prev_step + self.prev_d, self.t)
     }
 }
