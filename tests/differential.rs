@@ -28,10 +28,11 @@ fn random_scenes_match_the_reference() {
 
 /// The harder mix (floors looked along, nested warps, thin shells, scales down to 0.01 on an
 /// axis). The goal is none over 1 % and at most 2 % of scenes over 0.1 %; not there yet. Measured
-/// on these seeds: 2 of 64 over 0.1 %, 1 over 1 % (seed 1002, 1.6 %: a twist and a bend of an
-/// infinite repetition, whose rays crawl along its loose bound for hundreds of steps and end at
-/// the cap within 16 ε of nothing the reference finds); before hits became crossings (`PROBE`)
-/// and the step cap 2048, 15 over 0.1 % and worst 2.2 %. This holds the line.
+/// on these seeds: 1 of 64 over 0.1 %, and it is over 1 % (seed 1002, 1.8 %: a twist and a bend
+/// of an infinite repetition, whose rays crawl along its loose bound for hundreds of steps and
+/// stop within 16 ε of nothing the reference finds). Before, 2 over 0.1 % (the step cap 2048, no
+/// slope check); before hits became crossings (`PROBE`), 15 over 0.1 % and worst 2.2 %. This
+/// holds the line.
 #[test]
 fn hard_random_scenes_stay_within_their_bounds() {
     let r = run(Mix::Hard, 1000..1064);
@@ -40,7 +41,7 @@ fn hard_random_scenes_stay_within_their_bounds() {
     eprintln!("hard: {} scenes, {over_01} over 0.1 %, {over_1} over 1 %, worst {:?}", r.len(), &r[..r.len().min(5)]);
     assert!(r.len() >= 50, "only {} seeds gave scenes", r.len());
     assert!(over_1 <= 1, "{over_1} hard scenes over 1 %: {:?}", &r[..over_1]);
-    assert!(over_01 <= 2, "{over_01} of {} hard scenes over 0.1 %", r.len());
+    assert!(over_01 <= 1, "{over_01} of {} hard scenes over 0.1 %: {:?}", r.len(), &r[..over_01]);
     assert!(r[0].0 <= 0.02, "worst hard scene {:?}", r[0]);
 }
 
@@ -96,12 +97,27 @@ fn fuzz_finding_a_surface_the_distance_only_touches() {
 
 /// The `differential` fuzz target's third finding (5 bytes, after 6 794 scenes, 44 s): three
 /// 5 cm spheres three units out, under three twists of k = −3. 0.27 % hit mismatch (3.1 % before
-/// hits became crossings): the twists' bound is hundreds of times below the distance out there,
-/// and rays that crawl to the step cap are decided by the 16-ε rule. Kept as a failing case until
-/// warps get a bound that does not shrink with the radius:
-/// `cargo test --release --test differential -- --ignored`.
+/// hits became crossings): three nested twists' bound was hundreds of times below the distance
+/// out there, and rays crawled to the step cap. The three twists are now one of k = −9 (twists
+/// about one axis add up), each sphere is twisted on its own, inside its own ring.
 #[test]
-#[ignore = "known failure: rays crawl under nested twists of small far shapes"]
 fn fuzz_finding_small_shapes_under_three_twists() {
     octomarch::fuzzing::differential::differential_property(&[0xee, 0x28, 0xee, 0x83, 0x7a]);
+}
+
+/// Hard seeds that failed before warps and non-uniform scales were pushed down to the shapes
+/// they act on (each child inside its own ring about the warp's axis, twists about one axis
+/// fused, scaled spheres and boxes exact), converging rays had their slope checked, and the cap
+/// grew to 8192 steps: 1364, four warps of a union of shapes up to five units out (10.1 %);
+/// 1227, three bends of a union (6.2 %); 1081, a twisted blend of bent and twisted shapes under
+/// two scales to 0.09 and 0.06 (9.3 %); 1204, a repetition squashed to 0.05 (5.9 %).
+#[test]
+fn hard_seeds_whose_rays_crawled_under_warps_and_squashes() {
+    for seed in [1364, 1227, 1081, 1204] {
+        let data = seed_bytes(seed);
+        let scene =
+            arbitrary_scene(&mut arbitrary::Unstructured::new(&data), Mix::Hard).expect("the seed gives a scene");
+        let e = differential(&scene);
+        assert!(e.hit_mismatch_resolved <= 0.001, "seed {seed}: {:.3} %", e.hit_mismatch_resolved * 100.0);
+    }
 }

@@ -10,12 +10,12 @@ const CASES: &[(&str, f64, f64, &str)] = &[
     ("far_from_origin", 0.0005, 50.0, "camera-relative evaluation keeps f32 precision 1e5 units out"),
     ("grazing_floor", 0.0005, 70.0, "horizon rays at the step cap close in on the floor by secant and bisection"),
     ("inside_solid", 0.0, 60.0, "every ray starts inside and hits at t = 0"),
-    ("planet", 0.0005, 44.0, "the horizon row again, converged the same way"),
+    ("planet", 0.0005, 50.0, "the horizon row again, converged the same way"),
     ("stretched", 0.0005, 55.0, "the 1000:1 bound is loose but safe"),
     ("thin_shell", 0.0005, 42.0, "the rim is 1/1000 thick"),
     ("tiny_blends", 0.0005, 48.0, "k = 1e-6 blends behave like plain CSG"),
     ("tiny_far_sphere", 0.0005, 60.0, "a few pixels across"),
-    ("twist_bend", 0.0005, 50.0, "local Lipschitz correction of the warps, raised to the box distance far away"),
+    ("twist_bend", 0.0005, 50.0, "local Lipschitz correction of the warps, raised to the distance to their rings"),
     ("union400", 0.0005, 48.0, "the hierarchy skips far children exactly"),
     // The min-factor bound of a 1000:1 scale is below ε within ~1000 ε of the disc's rim (a ring
     // of phantom pixels, 1.36 %, before scaled spheres became ellipsoids with cylinder bounds).

@@ -2,8 +2,8 @@
 
 use crate::lanes::{Real, V3};
 use crate::sdf::{
-    Blend, Leaf, Node, Primitive, Sdf, bend_point, box_distance, repeat_point, smooth_max, smooth_min, twist_point,
-    warp_correct,
+    Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, smooth_max, smooth_min,
+    twist_correct, twist_point, warp_correct,
 };
 use glam::DVec3;
 
@@ -96,46 +96,32 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
         }
         Node::Twist { child, k } => {
             let (f, k) = (node::<T>(child), *k);
-            let warped = move |p: &V3<T>| {
-                let (q, rho) = twist_point(*p, k);
-                warp_correct(f(&q), rho, k)
-            };
-            with_far_field(s, warped)
+            match WarpRing::of(&child.bounds(), (0, 2), 1) {
+                Some(ring) => Box::new(move |p| {
+                    let (q, rho) = twist_point(*p, k);
+                    twist_correct(f(&q), rho, k).max(ring.distance(rho, p.y))
+                }),
+                None => Box::new(move |p| {
+                    let (q, rho) = twist_point(*p, k);
+                    twist_correct(f(&q), rho, k)
+                }),
+            }
         }
         Node::Bend { child, k } => {
             let (f, k) = (node::<T>(child), *k);
-            let warped = move |p: &V3<T>| {
-                let (q, rho) = bend_point(*p, k);
-                warp_correct(f(&q), rho, k)
-            };
-            with_far_field(s, warped)
+            match WarpRing::of(&child.bounds(), (0, 1), 2) {
+                Some(ring) => Box::new(move |p| {
+                    let (q, rho) = bend_point(*p, k);
+                    warp_correct(f(&q), rho, k).max(ring.distance(rho, p.z))
+                }),
+                None => Box::new(move |p| {
+                    let (q, rho) = bend_point(*p, k);
+                    warp_correct(f(&q), rho, k)
+                }),
+            }
         }
         Node::Material { child, .. } => node(child),
     }
-}
-
-/// A warp's distance, raised to the distance to the warp's own bounding box where that is larger.
-///
-/// The warp's correction divides by a Jacobian bound that grows with the radius, so far from the
-/// shape (and more so under nesting) its steps shrink without limit and rays crawl. Outside the
-/// box the true distance is at least the distance to the box, so `max(warped, box)` is still a
-/// lower bound, 1-Lipschitz, with the same sign (inside the box the box term is negative and never
-/// above a valid bound of the interior), and far away it steps like the box does.
-///
-/// An axis the box does not bound (a warped repetition, a warped plane) is left out: the far field
-/// is then the distance to a slab or a column, which still stops rays crawling far from it.
-fn with_far_field<T: Real>(s: &Sdf, warped: impl Fn(&V3<T>) -> T + Send + Sync + 'static) -> Eval<T> {
-    let b = s.bounds();
-    let bounded = |a: usize| b.min[a].is_finite() && b.max[a].is_finite();
-    if b.is_empty() || !(0..3).any(bounded) {
-        return Box::new(warped);
-    }
-    // Unbounded axes get a half extent no point reaches (coordinates are clamped to 1e12).
-    let axis =
-        |a: usize| if bounded(a) { (0.5 * (b.min[a] + b.max[a]), 0.5 * (b.max[a] - b.min[a])) } else { (0.0, 1e30) };
-    let ((cx, hx), (cy, hy), (cz, hz)) = (axis(0), axis(1), axis(2));
-    let (c, h) = (V3::<T>::splat(DVec3::new(cx, cy, cz)), V3::<T>::splat(DVec3::new(hx, hy, hz)));
-    Box::new(move |p| warped(p).max(box_distance(*p - c, h)))
 }
 
 /// A non-uniform scale of a sphere, an ellipsoid or a box (perhaps translated first, as a tree

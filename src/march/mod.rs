@@ -17,7 +17,7 @@ pub use stream::march_stream;
 pub use tile::{Strategy, TileCost, TileMarcher};
 
 use state::LaneState;
-pub use state::{CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, PROBE, PROBE_MAX};
+pub use state::{CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, MIN_SLOPE, PROBE, PROBE_MAX};
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
@@ -48,9 +48,16 @@ pub struct MarchParams<T> {
     /// never): eight-wide steps for one or two lanes waste the rest, and the renderer finishes
     /// such lanes one at a time instead. They come back marked pending in the march result.
     pub handoff: u32,
-    /// The step after which a ray still marching is checked for a surface it grazes ahead (0 =
-    /// never; see [`GRAZING_CHECK`]), counted from this march's start.
+    /// Every this many steps a ray still marching is checked for a surface it grazes ahead (0 =
+    /// never; see [`GRAZING_CHECK`]), counted from the ray's first step.
     pub grazing_check: u32,
+    /// Steps the rays took before this march (a ray handed on from a packet): where the grazing
+    /// checks' count starts.
+    pub steps_before: u32,
+    /// Whether a ray whose distance falls below [`CONVERGED`] thresholds has the distance's slope
+    /// measured before it counts as a hit ([`MIN_SLOPE`]): needed only for trees whose bound can
+    /// be loose ([`Sdf::has_loose_bound`](crate::Sdf::has_loose_bound)); on by default.
+    pub slope_check: bool,
 }
 
 impl<T: Real> MarchParams<T> {
@@ -69,6 +76,8 @@ impl<T: Real> MarchParams<T> {
             bisect: 0,
             handoff: 0,
             grazing_check: if s.step_cap == StepCap::Best && s.max_steps > GRAZING_CHECK { GRAZING_CHECK } else { 0 },
+            slope_check: true,
+            steps_before: 0,
         }
     }
     /// The hit threshold at distance `t`.
@@ -113,19 +122,18 @@ pub fn march<T: Real>(
 ) -> MarchResult<T> {
     let mut s = LaneState::new(t0, t1, active, m);
     let mut evals = 0u32;
-    for _ in 0..m.max_steps {
+    for steps in 1..=m.max_steps {
         if !T::any(s.active) {
             break;
         }
-        s.step(f(&(*origin + *dir * s.t)), m);
-        evals += 1;
-        if evals == m.grazing_check {
+        evals += 1 + s.step(f(&(*origin + *dir * s.t)), f, (origin, dir), m);
+        if m.grazing_check > 0 && (steps + m.steps_before).is_multiple_of(m.grazing_check) {
             evals += s.check_grazing(f, (origin, dir), m);
         }
-        // Only while steps remain: a lane has taken at most `evals` steps, so it can go on.
+        // Only while steps remain: a lane has taken at most `steps` steps, so it can go on.
         if m.handoff > 0
-            && evals >= 4
-            && evals < m.max_steps
+            && steps >= 4
+            && steps < m.max_steps
             && T::bitmask(s.active).count_ones() <= m.handoff
             && T::any(s.active)
             && s.can_hand_off(m)

@@ -24,13 +24,33 @@ pub const PROBE: f64 = 0.25;
 pub const PROBE_MAX: f64 = 4.0;
 
 /// With refinement on, a ray this close to a surface (in hit thresholds ε(t)) is a hit without a
-/// probe: it has all but converged on the surface.
+/// probe: it has all but converged on the surface, provided the bound there is not loose (see
+/// [`MIN_SLOPE`]).
 pub const CONVERGED: f64 = 0.125;
 
-/// Steps after which, with [`StepCap::Best`], a ray still marching is checked for a surface it
-/// grazes ahead (and closed on it), so that grazed floors and horizons cost what they cost under a
-/// cap of this many steps while rays that crawl along loose bounds get the whole cap.
+/// A distance below [`CONVERGED`] thresholds counts as converged only where its gradient is at
+/// least this long: then the surface lies within `d / MIN_SLOPE`. Under warps and strong
+/// non-uniform scales the bound can be hundreds of times below the distance, and a ray passing a
+/// rim a pixel away sees a bound below ε/8; its slope, measured by forward differences of one ε,
+/// tells the two apart (1 at a surface with a tight bound, and at one the distance only touches).
+pub const MIN_SLOPE: f64 = 0.25;
+
+/// Every this many steps, with [`StepCap::Best`], a ray still marching is checked for a surface it
+/// grazes ahead (and closed on it), so that grazed floors and horizons cost about what they cost
+/// under a cap of this many steps while rays that crawl along loose bounds get the whole cap.
 pub const GRAZING_CHECK: u32 = 512;
+
+/// The length of the distance's gradient at `p` (where it is `d`), by forward differences of
+/// step `h`: about 1 near a surface whose bound is tight, far below 1 where the bound is much
+/// smaller than the distance (under warps and strong non-uniform scales).
+#[inline]
+fn slope_at<T: Real>(f: &Eval<T>, p: V3<T>, d: T, h: T) -> T {
+    let inv = T::one() / h;
+    let dx = (f(&V3::new(p.x + h, p.y, p.z)) - d) * inv;
+    let dy = (f(&V3::new(p.x, p.y + h, p.z)) - d) * inv;
+    let dz = (f(&V3::new(p.x, p.y, p.z + h)) - d) * inv;
+    (dx * dx + dy * dy + dz * dz).sqrt()
+}
 
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]
@@ -126,9 +146,14 @@ impl<T: Real> LaneState<T> {
     /// `t ≥ t1`. With ω > 1 (Enhanced Sphere Tracing, Keinert et al. 2014) a step that overshot —
     /// the unbounding spheres of two consecutive points no longer overlap — is undone back to the
     /// last safe point and that lane continues with ω = 1.
+    ///
+    /// `f` and `ray` are the distance and the lanes' rays, `d` being `f` at `ray`'s point `t`:
+    /// with refinement, lanes within [`CONVERGED`] thresholds have their slope measured there
+    /// ([`MIN_SLOPE`]). Returns the packet evaluations that took (0, or 3 when a lane was close).
     #[inline]
-    pub fn step(&mut self, d: T, m: &MarchParams<T>) {
+    pub fn step(&mut self, d: T, f: &Eval<T>, ray: (&V3<T>, &V3<T>), m: &MarchParams<T>) -> u32 {
         let (zero, one) = (T::zero(), T::one());
+        let mut evals = 0;
         let active = self.active;
         self.steps = self.steps + T::select(active, one, zero);
         let mut ok = active;
@@ -148,7 +173,14 @@ impl<T: Real> LaneState<T> {
         }
         let eps = m.epsilon(self.t);
         let (h, step, aside) = if m.refine {
-            let close = d.lt(eps * T::splat(CONVERGED));
+            let mut close = ok & d.lt(eps * T::splat(CONVERGED));
+            let above = close & d.gt(zero);
+            if m.slope_check && T::any(above) {
+                let p = *ray.0 + *ray.1 * self.t;
+                let steep = slope_at(f, p, d, eps * T::splat(16.0)).ge(T::splat(MIN_SLOPE));
+                close = close & (d.le(zero) | steep);
+                evals = 3;
+            }
             let (probed, looked) = (ok & self.probing, ok & self.looking);
             // A look that finds the surface is a hit there; one that does not sends the ray back
             // to the probe it came from.
@@ -191,6 +223,7 @@ impl<T: Real> LaneState<T> {
         self.last_step = T::select(ok & step.gt(zero), step, self.last_step);
         self.t = T::select(ok, self.t + step, self.t);
         self.active = active & !h & !(ok & self.t.ge(self.t1));
+        evals
     }
 
     /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet
@@ -213,15 +246,16 @@ impl<T: Real> LaneState<T> {
         self.close_grazing(f, ray, capped & !near, last_t, m).0
     }
 
-    /// Closes the lanes still marching after [`MarchParams::grazing_check`] steps on the surface
-    /// they graze, where one lies ahead; the others march on. Returns the packet evaluations spent.
+    /// Closes the lanes still marching after each [`MarchParams::grazing_check`] steps (counted
+    /// from the ray's first, [`MarchParams::steps_before`] included) on the surface they graze,
+    /// where one lies ahead; the others march on. Returns the packet evaluations spent.
     #[inline]
     pub fn check_grazing(&mut self, f: &Eval<T>, ray: (&V3<T>, &V3<T>), m: &MarchParams<T>) -> u32 {
         if m.grazing_check == 0 {
             return 0;
         }
-        let check = T::splat(m.grazing_check as f64);
-        let due = self.active & self.steps.ge(check) & self.steps.lt(check + T::one());
+        let (period, taken) = (T::splat(m.grazing_check as f64), self.steps + T::splat(m.steps_before as f64));
+        let due = self.active & self.steps.gt(T::zero()) & (taken - period * (taken / period).floor()).lt(T::one());
         if !T::any(due) {
             return 0;
         }

@@ -126,6 +126,8 @@ impl<T: Real> TileMarcher<'_, T> {
             bisect: m.bisect,
             handoff: 0,
             grazing_check: m.grazing_check,
+            slope_check: m.slope_check,
+            steps_before: 0,
         }
     }
 
@@ -143,8 +145,8 @@ impl<T: Real> TileMarcher<'_, T> {
         let base = self.single_params();
         let m = MarchParams {
             max_steps: base.max_steps.saturating_sub(taken as u32).max(1),
-            // Counted from the ray's first step, whoever took them.
-            grazing_check: base.grazing_check.saturating_sub(taken as u32),
+            // Grazing checks count from the ray's first step, whoever took them.
+            steps_before: taken as u32,
             refine: refine && base.refine,
             bisect: if refine { base.bisect } else { 0 },
             ..base

@@ -36,7 +36,7 @@ pub fn settings_grid(base: &Settings) -> Vec<Settings> {
     let mut grid = Vec::new();
     for &(epsilon_mode, epsilon) in &eps {
         for omega in [1.0, 1.2, 1.4, 1.6] {
-            for max_steps in [64, 255, 2048] {
+            for max_steps in [64, 255, 8192] {
                 for mode in [NormalMode::Central, NormalMode::Tetra] {
                     for (step_cap, refine) in [(StepCap::Miss, false), (StepCap::Best, true)] {
                         for (bounds, cone) in [(false, false), (true, false), (true, true)] {

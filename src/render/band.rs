@@ -123,6 +123,8 @@ struct Tree<'a, T: Real> {
     dist: &'a Eval<T>,
     single: Option<&'a Eval<f32>>,
     nodes: u64,
+    /// Whether its bound can be loose ([`Sdf::has_loose_bound`](crate::Sdf::has_loose_bound)).
+    loose_bound: bool,
 }
 
 /// What a band's tiles share once the band starts.
@@ -299,8 +301,10 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             continue;
         }
         let tree = match &tree {
-            TileTree::Pruned(v) => Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64 },
-            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64 },
+            TileTree::Pruned(v) => {
+                Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64, loose_bound: v.loose_bound }
+            }
+            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64, loose_bound: p.loose_bound },
         };
         if march_s.cone {
             let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
@@ -370,7 +374,11 @@ fn march_tile<T: Real>(
         dist: tree.dist,
         single: tree.single,
         origin: band.origin,
-        params: band.packets.params,
+        // A tile whose pruned tree has no warp or loose scale left skips the slope checks.
+        params: &MarchParams {
+            slope_check: tree.loose_bound && band.packets.params.slope_check,
+            ..*band.packets.params
+        },
         strategy,
     };
     let cost = marcher.march(b, rays);

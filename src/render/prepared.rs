@@ -57,6 +57,9 @@ pub struct Prepared<T: Real> {
     /// Whether the tree is 1-Lipschitz (see [`Sdf::lipschitz`]): shadow rays then step over
     /// open-space samples whose outcome that bound already decides.
     pub lipschitz: bool,
+    /// Whether the tree's bound can be loose ([`Sdf::has_loose_bound`]): converging rays then
+    /// have their slope checked.
+    pub loose_bound: bool,
     /// The compiled tree (simplified, camera-relative).
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
@@ -196,6 +199,7 @@ impl<T: Real> Prepared<T> {
             cull: true,
             nodes: tree.node_count(),
             lipschitz: tree.lipschitz() <= 1.0,
+            loose_bound: tree.has_loose_bound(),
             effects_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),
@@ -268,6 +272,7 @@ impl<T: Real> Prepared<T> {
         let rays = self.scene.camera.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
+        params.slope_check = self.loose_bound;
         let mut culling = self.culling.lock().unwrap_or_else(PoisonError::into_inner);
         let (variants, planes) = &mut *culling;
         if self.cull {

@@ -186,8 +186,8 @@ pub(super) fn level(s: &Sdf, l: f64) -> Aabb {
         Node::Round { child, r } => level(child, l + r),
         Node::Shell { child, thickness } => level(child, l + thickness),
         Node::Twist { .. } | Node::Bend { .. } if l > 0.0 => {
-            // The compiled warp is at least the distance to its level-0 box (its far field, on
-            // the axes the box bounds), so it stays below l only within l of that box.
+            // The compiled warp is at least the distance to its ring (`WarpRing`), which lies
+            // inside its level-0 box, so it stays below l only within l of that box.
             let b = level(s, 0.0);
             if b.is_empty() { Aabb::EVERYTHING } else { b.expand(l) }
         }

@@ -3,7 +3,9 @@
 //! Twist and bend are not isometries; their correction is a *local* Lipschitz bound (see
 //! [`warp_correct`]) instead of a global constant, so they stay safe at any radius.
 
+use super::bounds::Aabb;
 use super::error::{finite, invalid, non_negative, non_negative3, positive};
+use super::primitives::box_distance;
 use super::{Node, Sdf, SdfError};
 use crate::lanes::{Real, V3};
 use glam::DVec3;
@@ -89,12 +91,13 @@ pub(crate) fn bend_point<T: Real>(p: V3<T>, k: f64) -> (V3<T>, T) {
     (q, (p.x * p.x + p.y * p.y).sqrt())
 }
 
-/// Safe distance after a warp whose Jacobian norm at radius ρ is at most `1 + |k|·ρ`.
+/// Safe distance after a bend, whose Jacobian norm at radius ρ is at most `1 + |k|·ρ`.
 ///
 /// Within a ball of radius δ around p the radius is at most ρ + δ, so the warped function changes
 /// by at most δ·(1 + |k|(ρ + δ)). The largest δ with that change ≤ |f| solves
 /// |k|δ² + (1 + |k|ρ)δ − |f| = 0; the form `2f / (a + √(a² + 4|k||f|))` is its stable root (it
-/// needs no division by k) and is itself 1-Lipschitz.
+/// needs no division by k) and is itself 1-Lipschitz (moving p by h moves |f| by at most
+/// h·(1 + |k|ρ) and ρ by at most h, and the root's implicit derivative turns that into h).
 #[inline]
 pub(crate) fn warp_correct<T: Real>(f: T, rho: T, k: f64) -> T {
     let (f, rho) = (f.clamp_huge(), rho.clamp_huge());
@@ -102,4 +105,67 @@ pub(crate) fn warp_correct<T: Real>(f: T, rho: T, k: f64) -> T {
     let a = T::one() + k * rho;
     let two = T::splat(2.0);
     two * f / (a + (a * a + T::splat(4.0) * k * f.abs()).sqrt())
+}
+
+/// Safe distance after a twist: its Jacobian, in the cylindrical frame at radius ρ, is a shear by
+/// `s = |k|·ρ`, whose norm is `σ(s) = (s + √(s² + 4)) / 2` (at most `1 + s`, and near 1 + s/2 for
+/// small s), so the steps are up to 1.25 times the bend's bound at every nesting level.
+///
+/// Within a ball of radius δ the shear is at most `|k|(ρ + δ)`, and since σ² − sσ − 1 = 0 the
+/// largest safe δ (δ·σ(|k|(ρ + δ)) = |f|) solves (1 + |k||f|)δ² + |k|ρ|f|δ − f² = 0, whose stable
+/// root is `2f / (|k|ρ + √(k²ρ² + 4|k||f| + 4))`; 1-Lipschitz by the same argument as the bend's.
+#[inline]
+pub(crate) fn twist_correct<T: Real>(f: T, rho: T, k: f64) -> T {
+    let (f, rho) = (f.clamp_huge(), rho.clamp_huge());
+    let k = T::splat(k.abs());
+    let s = k * rho;
+    let four = T::splat(4.0);
+    T::splat(2.0) * f / (s + (s * s + four * k * f.abs() + four).sqrt())
+}
+
+/// The region a warped shape stays in, as a rectangle of the half-plane (ρ, h) about the warp's
+/// axis: twist and bend rotate points about an axis (Y, Z), so they keep the distance ρ to it and
+/// the height h along it, and the warped shape lies in the solid of revolution of its child's box.
+/// The distance to that solid (this rectangle's, in the half-plane) is a 1-Lipschitz lower bound
+/// of the warped shape's distance, tighter than its bounding box: a child off the axis gives a
+/// ring, not a column. `None` where the child's box bounds neither ρ nor h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct WarpRing {
+    /// The rectangle's centre, (ρ, h).
+    pub centre: (f64, f64),
+    /// Its half extents (1e30 on an unbounded side: no point reaches it).
+    pub half: (f64, f64),
+}
+
+impl WarpRing {
+    /// The ring of a child with box `b` under a warp about `axis`, whose plane of rotation holds
+    /// the axes `radial`.
+    pub(crate) fn of(b: &Aabb, radial: (usize, usize), axis: usize) -> Option<WarpRing> {
+        if b.is_empty() {
+            return None;
+        }
+        let finite = |a: usize| b.min[a].is_finite() && b.max[a].is_finite();
+        let rho = (finite(radial.0) && finite(radial.1)).then(|| {
+            let near = |a: usize| b.min[a].max(0.0) + (-b.max[a]).max(0.0);
+            let far = |a: usize| b.min[a].abs().max(b.max[a].abs());
+            let (lo, hi) = (near(radial.0).hypot(near(radial.1)), far(radial.0).hypot(far(radial.1)));
+            // A solid column is [−hi, hi]: ρ = 0 is inside it, not on an edge.
+            let lo = if lo > 0.0 { lo } else { -hi };
+            (0.5 * (lo + hi), 0.5 * (hi - lo))
+        });
+        let h = finite(axis).then(|| (0.5 * (b.min[axis] + b.max[axis]), 0.5 * (b.max[axis] - b.min[axis])));
+        if rho.is_none() && h.is_none() {
+            return None;
+        }
+        let (rho, h) = (rho.unwrap_or((0.0, 1e30)), h.unwrap_or((0.0, 1e30)));
+        Some(WarpRing { centre: (rho.0, h.0), half: (rho.1, h.1) })
+    }
+
+    /// The signed distance to the ring from a point at radius `rho` and height `h`.
+    #[inline]
+    pub(crate) fn distance<T: Real>(&self, rho: T, h: T) -> T {
+        let (cr, ch) = (T::splat(self.centre.0), T::splat(self.centre.1));
+        let q = V3::new(rho - cr, h - ch, T::zero());
+        box_distance(q, V3::new(T::splat(self.half.0), T::splat(self.half.1), T::splat(1e30)))
+    }
 }

@@ -29,7 +29,7 @@ pub use relocate::relocate;
 pub use simplify::simplify;
 
 pub(crate) use csg::{smooth_max, smooth_min};
-pub(crate) use domain::{bend_point, repeat_point, twist_point, warp_correct};
+pub(crate) use domain::{WarpRing, bend_point, repeat_point, twist_correct, twist_point, warp_correct};
 pub(crate) use primitives::{Leaf, box_distance};
 
 use glam::{DMat3, DVec3};
@@ -291,6 +291,26 @@ impl Sdf {
             Node::Rigid { child, .. } | Node::Scale { child, .. } | Node::Material { child, .. } => child.is_exact(),
             Node::Union(c) | Node::Intersect(c) => c.len() == 1 && c[0].is_exact(),
             _ => false,
+        }
+    }
+    /// Whether some node's bound can lie far below the distance: a twist or a bend (their
+    /// correction divides by a Jacobian bound that grows with the radius), or a non-uniform scale
+    /// of anything but a sphere, an ellipsoid or a box (the min-factor bound). Where none is, the
+    /// bound's gradient is near 1 close to every surface, and marching need not measure it.
+    pub fn has_loose_bound(&self) -> bool {
+        match self.node() {
+            Node::Twist { .. } | Node::Bend { .. } => true,
+            Node::ScaleXyz { child, .. } => {
+                let leaf = match child.node() {
+                    Node::Rigid { child, rot, .. } if *rot == glam::DMat3::IDENTITY => child,
+                    _ => child,
+                };
+                !matches!(
+                    leaf.node(),
+                    Node::Primitive(Primitive::Sphere { .. } | Primitive::Ellipsoid { .. } | Primitive::Box { .. })
+                )
+            }
+            _ => self.children().iter().any(|c| c.has_loose_bound()),
         }
     }
     /// The Lipschitz constant this node guarantees for its output, given its children's. Every
