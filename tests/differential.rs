@@ -121,3 +121,16 @@ fn hard_seeds_whose_rays_crawled_under_warps_and_squashes() {
         assert!(e.hit_mismatch_resolved <= 0.001, "seed {seed}: {:.3} %", e.hit_mismatch_resolved * 100.0);
     }
 }
+
+/// The `differential` fuzz target's fourth finding (5 bytes, after 7 455 scenes, 106 s): a 5 cm
+/// sphere at (−2, −2, −2) under a bend, a twist and a bend, drawn out into filaments thinner
+/// than a pixel: 0.42 %, then 0.41 % once the warps' rings were cut to the sphere's shell of
+/// radii [3.41, 3.51] (both warps keep the distance to the origin). These are not crawls: the
+/// 21 pixels are fast-path hits after 25–80 steps where the reference's rays pass, within the
+/// f32 rounding of three nested warps (their sin/cos and 5.7 × 10 × 7 distortion) of a filament.
+/// Kept as a failing case: `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: f32 rounding under three nested warps of a tiny far shape"]
+fn fuzz_finding_a_small_sphere_under_alternating_warps() {
+    octomarch::fuzzing::differential::differential_property(&[0x55, 0x28, 0x55, 0x20, 0x03]);
+}

@@ -96,10 +96,10 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
         }
         Node::Twist { child, k } => {
             let (f, k) = (node::<T>(child), *k);
-            match WarpRing::of(&child.bounds(), (0, 2), 1) {
+            match WarpRing::of(child, (0, 2), 1) {
                 Some(ring) => Box::new(move |p| {
                     let (q, rho) = twist_point(*p, k);
-                    twist_correct(f(&q), rho, k).max(ring.distance(rho, p.y))
+                    twist_correct(f(&q), rho, k).max(ring.distance(p, rho, p.y))
                 }),
                 None => Box::new(move |p| {
                     let (q, rho) = twist_point(*p, k);
@@ -109,10 +109,10 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
         }
         Node::Bend { child, k } => {
             let (f, k) = (node::<T>(child), *k);
-            match WarpRing::of(&child.bounds(), (0, 1), 2) {
+            match WarpRing::of(child, (0, 1), 2) {
                 Some(ring) => Box::new(move |p| {
                     let (q, rho) = bend_point(*p, k);
-                    warp_correct(f(&q), rho, k).max(ring.distance(rho, p.z))
+                    warp_correct(f(&q), rho, k).max(ring.distance(p, rho, p.z))
                 }),
                 None => Box::new(move |p| {
                     let (q, rho) = bend_point(*p, k);

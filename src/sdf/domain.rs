@@ -129,18 +129,53 @@ pub(crate) fn twist_correct<T: Real>(f: T, rho: T, k: f64) -> T {
 /// The distance to that solid (this rectangle's, in the half-plane) is a 1-Lipschitz lower bound
 /// of the warped shape's distance, tighter than its bounding box: a child off the axis gives a
 /// ring, not a column. `None` where the child's box bounds neither ρ nor h.
+///
+/// Both warps also keep the distance r to the origin (they rotate about axes through it), and so
+/// do mirrors: the ring is intersected with the spherical shell [r_min, r_max] of the child,
+/// carried exactly through nested warps, where the box of a warp of a warp has grown each time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct WarpRing {
     /// The rectangle's centre, (ρ, h).
     pub centre: (f64, f64),
     /// Its half extents (1e30 on an unbounded side: no point reaches it).
     pub half: (f64, f64),
+    /// The shell's middle radius and half thickness (0 and 1e30 when unbounded).
+    pub shell: (f64, f64),
+}
+
+/// The range of distances to the origin that the interior of `s` can have: exact through warps
+/// and mirrors (which keep it), scaled by scales, from the box elsewhere.
+fn origin_range(s: &Sdf) -> (f64, f64) {
+    let from_box = |b: Aabb| {
+        if b.is_empty() {
+            return (0.0, 0.0);
+        }
+        let near = DVec3::ZERO.clamp(b.min, b.max).length();
+        (near, b.min.abs().max(b.max.abs()).length())
+    };
+    let grown = |(lo, hi): (f64, f64), by: f64| ((lo - by).max(0.0), hi + by);
+    match s.node() {
+        Node::Twist { child, .. } | Node::Bend { child, .. } | Node::Mirror { child, .. } => origin_range(child),
+        Node::Material { child, .. } => origin_range(child),
+        Node::Difference(a, _) => origin_range(a),
+        Node::Scale { child, s } => {
+            let (lo, hi) = origin_range(child);
+            (lo * s, hi * s)
+        }
+        Node::Round { child, r } => grown(origin_range(child), *r),
+        Node::Shell { child, thickness } => grown(origin_range(child), *thickness),
+        Node::Union(c) => {
+            c.iter().map(origin_range).fold((f64::INFINITY, 0.0), |(a, b), (lo, hi)| (a.min(lo), b.max(hi)))
+        }
+        _ => from_box(s.bounds()),
+    }
 }
 
 impl WarpRing {
-    /// The ring of a child with box `b` under a warp about `axis`, whose plane of rotation holds
-    /// the axes `radial`.
-    pub(crate) fn of(b: &Aabb, radial: (usize, usize), axis: usize) -> Option<WarpRing> {
+    /// The ring of a warp of `child` about `axis`, whose plane of rotation holds the axes
+    /// `radial`.
+    pub(crate) fn of(child: &Sdf, radial: (usize, usize), axis: usize) -> Option<WarpRing> {
+        let b = child.bounds();
         if b.is_empty() {
             return None;
         }
@@ -154,18 +189,27 @@ impl WarpRing {
             (0.5 * (lo + hi), 0.5 * (hi - lo))
         });
         let h = finite(axis).then(|| (0.5 * (b.min[axis] + b.max[axis]), 0.5 * (b.max[axis] - b.min[axis])));
-        if rho.is_none() && h.is_none() {
+        let (lo, hi) = origin_range(child);
+        let shell = hi.is_finite().then(|| {
+            let lo = if lo > 0.0 { lo } else { -hi };
+            (0.5 * (lo + hi), 0.5 * (hi - lo))
+        });
+        if rho.is_none() && h.is_none() && shell.is_none() {
             return None;
         }
         let (rho, h) = (rho.unwrap_or((0.0, 1e30)), h.unwrap_or((0.0, 1e30)));
-        Some(WarpRing { centre: (rho.0, h.0), half: (rho.1, h.1) })
+        Some(WarpRing { centre: (rho.0, h.0), half: (rho.1, h.1), shell: shell.unwrap_or((0.0, 1e30)) })
     }
 
-    /// The signed distance to the ring from a point at radius `rho` and height `h`.
+    /// The signed distance to the ring, cut to the shell, from a point `p` at radius `rho` from
+    /// the axis and height `h` along it: the larger of the two distances, a lower bound of the
+    /// distance to their intersection.
     #[inline]
-    pub(crate) fn distance<T: Real>(&self, rho: T, h: T) -> T {
+    pub(crate) fn distance<T: Real>(&self, p: &V3<T>, rho: T, h: T) -> T {
         let (cr, ch) = (T::splat(self.centre.0), T::splat(self.centre.1));
         let q = V3::new(rho - cr, h - ch, T::zero());
-        box_distance(q, V3::new(T::splat(self.half.0), T::splat(self.half.1), T::splat(1e30)))
+        let ring = box_distance(q, V3::new(T::splat(self.half.0), T::splat(self.half.1), T::splat(1e30)));
+        let r = p.length().clamp_huge();
+        ring.max((r - T::splat(self.shell.0)).abs() - T::splat(self.shell.1))
     }
 }
