@@ -42,8 +42,9 @@ pub const GRAZING_CHECK: u32 = 512;
 
 /// The length of the distance's gradient at `p` (where it is `d`), by forward differences of
 /// step `h`: about 1 near a surface whose bound is tight, far below 1 where the bound is much
-/// smaller than the distance (under warps and strong non-uniform scales).
-#[inline]
+/// smaller than the distance (under warps and strong non-uniform scales). Out of line: it runs
+/// rarely, and inlined into the step it would crowd the march's hot loop.
+#[inline(never)]
 fn slope_at<T: Real>(f: &Eval<T>, p: V3<T>, d: T, h: T) -> T {
     let inv = T::one() / h;
     let dx = (f(&V3::new(p.x + h, p.y, p.z)) - d) * inv;
