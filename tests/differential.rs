@@ -122,15 +122,18 @@ fn hard_seeds_whose_rays_crawled_under_warps_and_squashes() {
     }
 }
 
-/// The `differential` fuzz target's fourth finding (5 bytes, after 7 455 scenes, 106 s): a 5 cm
-/// sphere at (−2, −2, −2) under a bend, a twist and a bend, drawn out into filaments thinner
-/// than a pixel: 0.42 %, then 0.41 % once the warps' rings were cut to the sphere's shell of
-/// radii [3.41, 3.51] (both warps keep the distance to the origin). These are not crawls: the
-/// 21 pixels are fast-path hits after 25–80 steps where the reference's rays pass, within the
-/// f32 rounding of three nested warps (their sin/cos and 5.7 × 10 × 7 distortion) of a filament.
-/// Kept as a failing case: `cargo test --release --test differential -- --ignored`.
+/// The `differential` fuzz target's fourth and fifth findings (5 and 4 bytes, after 7 455 and
+/// 1 749 scenes): 5 cm spheres two or three units out along every axis under a bend, a twist and
+/// a bend, drawn out into filaments thinner than a pixel: 0.41 % and 0.19 %. Not crawls, and not
+/// f32 rounding (the same march in f64 gives the same pixels): they are fast-path rays that pass
+/// a filament within about ε/8 of the fast path's ε (0.003 of a pixel) and converge there, where
+/// the bound's slope is 0.36–0.65; with the reference's ε (0.001 of a pixel) the same march agrees
+/// with it (0.02 % and 0 %). Converging on the first-order distance `d/slope` instead was tried
+/// (0.21 % and 0.12 %, and hard seed 1002 1.8 → 2.8 %) and dropped. Kept as failing cases:
+/// `cargo test --release --test differential -- --ignored`.
 #[test]
-#[ignore = "known failure: f32 rounding under three nested warps of a tiny far shape"]
-fn fuzz_finding_a_small_sphere_under_alternating_warps() {
+#[ignore = "known failure: sub-pixel filaments under three nested warps, within the fast path's ε"]
+fn fuzz_findings_small_spheres_under_alternating_warps() {
     octomarch::fuzzing::differential::differential_property(&[0x55, 0x28, 0x55, 0x20, 0x03]);
+    octomarch::fuzzing::differential::differential_property(&[0x13, 0x13, 0x3e, 0x2b]);
 }
