@@ -17,6 +17,16 @@ fn run(mix: Mix, seeds: std::ops::Range<u64>) -> Vec<(f64, u64, u64)> {
     out
 }
 
+/// Each seed's scene within 0.1 % hit mismatch of the reference.
+fn assert_seeds_match(mix: Mix, seeds: &[u64]) {
+    for &seed in seeds {
+        let data = seed_bytes(seed);
+        let scene = arbitrary_scene(&mut arbitrary::Unstructured::new(&data), mix).expect("the seed gives a scene");
+        let e = differential(&scene);
+        assert!(e.hit_mismatch_resolved <= 0.001, "seed {seed}: {:.3} %", e.hit_mismatch_resolved * 100.0);
+    }
+}
+
 #[test]
 fn random_scenes_match_the_reference() {
     let r = run(Mix::Plain, 0..64);
@@ -76,13 +86,7 @@ fn reference_rays_past_the_first_cap_march_on() {
 /// blend of tori whose rays pass a thin rim within ε (0.29 %).
 #[test]
 fn rays_that_only_pass_close_by_are_misses() {
-    for seed in [95, 147, 181] {
-        let data = seed_bytes(seed);
-        let scene =
-            arbitrary_scene(&mut arbitrary::Unstructured::new(&data), Mix::Plain).expect("the seed gives a scene");
-        let e = differential(&scene);
-        assert!(e.hit_mismatch_resolved <= 0.001, "seed {seed}: {:.3} %", e.hit_mismatch_resolved * 100.0);
-    }
+    assert_seeds_match(Mix::Plain, &[95, 147, 181]);
 }
 
 /// The `differential` fuzz target's second finding (1 byte, at once after hits became
@@ -113,13 +117,7 @@ fn fuzz_finding_small_shapes_under_three_twists() {
 /// two scales to 0.09 and 0.06 (9.3 %); 1204, a repetition squashed to 0.05 (5.9 %).
 #[test]
 fn hard_seeds_whose_rays_crawled_under_warps_and_squashes() {
-    for seed in [1364, 1227, 1081, 1204] {
-        let data = seed_bytes(seed);
-        let scene =
-            arbitrary_scene(&mut arbitrary::Unstructured::new(&data), Mix::Hard).expect("the seed gives a scene");
-        let e = differential(&scene);
-        assert!(e.hit_mismatch_resolved <= 0.001, "seed {seed}: {:.3} %", e.hit_mismatch_resolved * 100.0);
-    }
+    assert_seeds_match(Mix::Hard, &[1364, 1227, 1081, 1204]);
 }
 
 /// The `differential` fuzz target's fourth and fifth findings (5 and 4 bytes, after 7 455 and

@@ -94,33 +94,50 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
             let (f, th) = (node::<T>(child), T::splat(*thickness));
             Box::new(move |p| f(p).abs() - th)
         }
-        Node::Twist { child, k } => {
-            let (f, k) = (node::<T>(child), *k);
-            match WarpRing::of(child, (0, 2), 1) {
-                Some(ring) => Box::new(move |p| {
-                    let (q, rho) = twist_point(*p, k);
-                    twist_correct(f(&q), rho, k).max(ring.distance(p, rho, p.y))
-                }),
-                None => Box::new(move |p| {
-                    let (q, rho) = twist_point(*p, k);
-                    twist_correct(f(&q), rho, k)
-                }),
-            }
-        }
-        Node::Bend { child, k } => {
-            let (f, k) = (node::<T>(child), *k);
-            match WarpRing::of(child, (0, 1), 2) {
-                Some(ring) => Box::new(move |p| {
-                    let (q, rho) = bend_point(*p, k);
-                    warp_correct(f(&q), rho, k).max(ring.distance(p, rho, p.z))
-                }),
-                None => Box::new(move |p| {
-                    let (q, rho) = bend_point(*p, k);
-                    warp_correct(f(&q), rho, k)
-                }),
-            }
-        }
+        Node::Twist { child, k } => warp(
+            child,
+            *k,
+            WarpRing::of(child, (0, 2), 1),
+            |p: &V3<T>, k| {
+                let (q, rho) = twist_point(*p, k);
+                (q, rho, p.y)
+            },
+            twist_correct::<T>,
+        ),
+        Node::Bend { child, k } => warp(
+            child,
+            *k,
+            WarpRing::of(child, (0, 1), 2),
+            |p: &V3<T>, k| {
+                let (q, rho) = bend_point(*p, k);
+                (q, rho, p.z)
+            },
+            warp_correct::<T>,
+        ),
         Node::Material { child, .. } => node(child),
+    }
+}
+
+/// A warp of `child` by `k`: `to_child` maps a point into the child (with its radius ρ from the
+/// warp's axis and its height along it), `correct` turns the child's distance into a safe one,
+/// and where the child has a ring the result is raised to the distance to it.
+fn warp<T: Real>(
+    child: &Sdf,
+    k: f64,
+    ring: Option<WarpRing>,
+    to_child: impl Fn(&V3<T>, f64) -> (V3<T>, T, T) + Send + Sync + 'static,
+    correct: impl Fn(T, T, f64) -> T + Send + Sync + 'static,
+) -> Eval<T> {
+    let f = node::<T>(child);
+    match ring {
+        Some(ring) => Box::new(move |p| {
+            let (q, rho, h) = to_child(p, k);
+            correct(f(&q), rho, k).max(ring.distance(p, rho, h))
+        }),
+        None => Box::new(move |p| {
+            let (q, rho, _) = to_child(p, k);
+            correct(f(&q), rho, k)
+        }),
     }
 }
 
