@@ -31,9 +31,15 @@ pub const CONVERGED: f64 = 0.125;
 /// A distance below [`CONVERGED`] thresholds counts as converged only where its gradient is at
 /// least this long: then the surface lies within `d / MIN_SLOPE`. Under warps and strong
 /// non-uniform scales the bound can be hundreds of times below the distance, and a ray passing a
-/// rim a pixel away sees a bound below ε/8; its slope, measured by forward differences of one ε,
-/// tells the two apart (1 at a surface with a tight bound, and at one the distance only touches).
+/// rim a pixel away sees a bound below ε/8; its slope, measured by forward differences of
+/// [`SLOPE_STEP`] ε, tells the two apart (1 at a surface with a tight bound, and at one the
+/// distance only touches).
 pub const MIN_SLOPE: f64 = 0.25;
+
+/// The forward differences' step for [`MIN_SLOPE`], in ε(t): long enough that rounding in the
+/// lane type and features thinner than ε do not decide the slope (ε/8, ε and 4 ε left 8, 6 and 4
+/// rim pixels of `stress/disc_needle` apart from the reference; 16 ε none).
+pub const SLOPE_STEP: f64 = 16.0;
 
 /// Every this many steps, with [`StepCap::Best`], a ray still marching is checked for a surface it
 /// grazes ahead (and closed on it), so that grazed floors and horizons cost about what they cost
@@ -178,7 +184,7 @@ impl<T: Real> LaneState<T> {
             let above = close & d.gt(zero);
             if m.slope_check && T::any(above) {
                 let p = *ray.0 + *ray.1 * self.t;
-                let steep = slope_at(f, p, d, eps * T::splat(16.0)).ge(T::splat(MIN_SLOPE));
+                let steep = slope_at(f, p, d, eps * T::splat(SLOPE_STEP)).ge(T::splat(MIN_SLOPE));
                 close = close & (d.le(zero) | steep);
                 evals = 3;
             }

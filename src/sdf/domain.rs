@@ -190,7 +190,7 @@ impl WarpRing {
         });
         let h = finite(axis).then(|| (0.5 * (b.min[axis] + b.max[axis]), 0.5 * (b.max[axis] - b.min[axis])));
         let (lo, hi) = origin_range(child);
-        let shell = hi.is_finite().then(|| {
+        let shell = (hi.is_finite() && lo <= hi).then(|| {
             let lo = if lo > 0.0 { lo } else { -hi };
             (0.5 * (lo + hi), 0.5 * (hi - lo))
         });
