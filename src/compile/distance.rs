@@ -2,8 +2,8 @@
 
 use crate::lanes::{Real, V3};
 use crate::sdf::{
-    Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, smooth_max, smooth_min,
-    twist_correct, twist_point, warp_correct,
+    Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, scaled_primitive, smooth_max,
+    smooth_min, twist_correct, twist_point, warp_correct,
 };
 use glam::DVec3;
 
@@ -139,25 +139,6 @@ fn warp<T: Real>(
             correct(f(&q), rho, k)
         }),
     }
-}
-
-/// A non-uniform scale of a sphere, an ellipsoid or a box (perhaps translated first, as a tree
-/// moved around the camera has it), as that primitive with scaled sizes and the offset it then
-/// needs: exact for the box, and for the others the ellipsoid's bound, much tighter near a
-/// squashed sphere's rim than the min-factor bound of a scaled child (the same surface either way).
-fn scaled_primitive(child: &Sdf, s: DVec3) -> Option<(Primitive, DVec3)> {
-    let (leaf, offset) = match child.node() {
-        Node::Rigid { child, rot, offset } if *rot == glam::DMat3::IDENTITY => (child, *offset),
-        _ => (child, DVec3::ZERO),
-    };
-    let prim = match leaf.node() {
-        Node::Primitive(Primitive::Sphere { r }) => Primitive::Ellipsoid { radii: s * *r },
-        Node::Primitive(Primitive::Ellipsoid { radii }) => Primitive::Ellipsoid { radii: s * *radii },
-        Node::Primitive(Primitive::Box { half }) => Primitive::Box { half: s * *half },
-        _ => return None,
-    };
-    // p/s − o lies in the child where p − s·o lies in the scaled primitive.
-    Some((prim, s * offset))
 }
 
 fn primitive<T: Real>(p: &Primitive) -> Eval<T> {

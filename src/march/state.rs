@@ -181,8 +181,7 @@ impl<T: Real> LaneState<T> {
         let eps = m.epsilon(self.t);
         let (h, step, aside) = if m.refine {
             let mut close = ok & d.lt(eps * T::splat(CONVERGED));
-            let above = close & d.gt(zero);
-            if m.slope_check && T::any(above) {
+            if m.slope_check && T::any(close & d.gt(zero)) {
                 let p = *ray.0 + *ray.1 * self.t;
                 let steep = slope_at(f, p, d, eps * T::splat(SLOPE_STEP)).ge(T::splat(MIN_SLOPE));
                 close = close & (d.le(zero) | steep);

@@ -272,7 +272,6 @@ impl<T: Real> Prepared<T> {
         let rays = self.scene.camera.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
-        params.slope_check = self.loose_bound;
         let mut culling = self.culling.lock().unwrap_or_else(PoisonError::into_inner);
         let (variants, planes) = &mut *culling;
         if self.cull {

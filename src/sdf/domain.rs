@@ -6,7 +6,7 @@
 use super::bounds::Aabb;
 use super::error::{finite, invalid, non_negative, non_negative3, positive};
 use super::primitives::box_distance;
-use super::{Node, Sdf, SdfError};
+use super::{Node, Primitive, Sdf, SdfError};
 use crate::lanes::{Real, V3};
 use glam::DVec3;
 
@@ -64,6 +64,25 @@ impl Sdf {
     pub fn bend(&self, k: f64) -> Result<Sdf, SdfError> {
         Ok(Sdf::new(Node::Bend { child: self.clone(), k: finite("bend", "rate", k)? }))
     }
+}
+
+/// A non-uniform scale of a sphere, an ellipsoid or a box (perhaps translated first, as a tree
+/// moved around the camera has it), as that primitive with scaled sizes and the offset it then
+/// needs: exact for the box, and for the others the ellipsoid's bound, much tighter near a
+/// squashed sphere's rim than the min-factor bound of a scaled child (the same surface either way).
+pub(crate) fn scaled_primitive(child: &Sdf, s: DVec3) -> Option<(Primitive, DVec3)> {
+    let (leaf, offset) = match child.node() {
+        Node::Rigid { child, rot, offset } if *rot == glam::DMat3::IDENTITY => (child, *offset),
+        _ => (child, DVec3::ZERO),
+    };
+    let prim = match leaf.node() {
+        Node::Primitive(Primitive::Sphere { r }) => Primitive::Ellipsoid { radii: s * *r },
+        Node::Primitive(Primitive::Ellipsoid { radii }) => Primitive::Ellipsoid { radii: s * *radii },
+        Node::Primitive(Primitive::Box { half }) => Primitive::Box { half: s * *half },
+        _ => return None,
+    };
+    // p/s − o lies in the child where p − s·o lies in the scaled primitive.
+    Some((prim, s * offset))
 }
 
 /// The point in the repeated cell: `p − period·round(p / period)` on repeated axes.

@@ -29,7 +29,9 @@ pub use relocate::relocate;
 pub use simplify::simplify;
 
 pub(crate) use csg::{smooth_max, smooth_min};
-pub(crate) use domain::{WarpRing, bend_point, repeat_point, twist_correct, twist_point, warp_correct};
+pub(crate) use domain::{
+    WarpRing, bend_point, repeat_point, scaled_primitive, twist_correct, twist_point, warp_correct,
+};
 pub(crate) use primitives::{Leaf, box_distance};
 
 use glam::{DMat3, DVec3};
@@ -300,16 +302,7 @@ impl Sdf {
     pub fn has_loose_bound(&self) -> bool {
         match self.node() {
             Node::Twist { .. } | Node::Bend { .. } => true,
-            Node::ScaleXyz { child, .. } => {
-                let leaf = match child.node() {
-                    Node::Rigid { child, rot, .. } if *rot == glam::DMat3::IDENTITY => child,
-                    _ => child,
-                };
-                !matches!(
-                    leaf.node(),
-                    Node::Primitive(Primitive::Sphere { .. } | Primitive::Ellipsoid { .. } | Primitive::Box { .. })
-                )
-            }
+            Node::ScaleXyz { child, s } => domain::scaled_primitive(child, *s).is_none(),
             _ => self.children().iter().any(|c| c.has_loose_bound()),
         }
     }
