@@ -135,6 +135,8 @@ mod camera;
 mod compile;
 #[cfg(feature = "fuzzing")]
 pub mod fuzzing;
+#[cfg(feature = "gpu")]
+mod gpu;
 mod lanes;
 mod march;
 mod quality;
@@ -142,6 +144,7 @@ mod render;
 mod scene;
 mod sdf;
 mod shade;
+mod shader;
 #[cfg(feature = "window")]
 mod window;
 
@@ -175,9 +178,13 @@ pub use shade::{AO_REACH, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, pen
 
 // 4. Rendering: tiles over the cores, shading, the frame and its statistics.
 pub use render::{
-    Backend, Frame, MAX_PIXELS, MAX_SIDE, Outputs, Phase, Prepared, RenderOptions, Stats, View, render, render_into,
-    thread_pool,
+    Backend, BackendError, Frame, MAX_PIXELS, MAX_SIDE, Outputs, Phase, Prepared, RenderOptions, Stats, View, render,
+    render_into, thread_pool, try_render, try_render_into,
 };
+// The GPU backend and exported shaders: the same tree as WGSL (and GLSL for Shadertoy).
+#[cfg(feature = "gpu")]
+pub use gpu::{Gpu, GpuError, GpuTimes, shared_gpu};
+pub use shader::{ComputeShader, MAX_SHADER_NODES, ShaderError, compute_shader, export_glsl, export_wgsl};
 #[cfg(feature = "window")]
 pub use window::{Orbit, WINDOW_KEYS, WindowConfig, WindowError, WindowReport, display_available, run_window};
 

@@ -11,6 +11,7 @@ mod tiling;
 
 pub use frame::{Frame, Outputs, Phase, Stats, View};
 pub use prepared::Prepared;
+pub(crate) use prepared::{depth_range, grey_by_depth};
 
 use crate::lanes::SimdLanes;
 use crate::scene::Scene;
@@ -28,6 +29,9 @@ pub enum Backend {
     /// The f64 reference renderer ([`render_reference`](crate::quality::render_reference)): the
     /// ground truth the others are measured against, slow.
     Reference,
+    /// The scene as a WGSL compute shader through wgpu (the `gpu` feature; see
+    /// [`Gpu`](crate::Gpu)): the same march and shading in f32, one pixel an invocation.
+    Gpu,
 }
 
 impl Backend {
@@ -37,6 +41,7 @@ impl Backend {
             Backend::Scalar => "scalar",
             Backend::Simd => "simd",
             Backend::Reference => "reference",
+            Backend::Gpu => "gpu",
         }
     }
 }
@@ -97,6 +102,10 @@ pub const MAX_SIDE: u32 = 16384;
 pub const MAX_PIXELS: u64 = 16384 * 16384;
 
 /// Renders `scene` on the current rayon pool (use `pool.install` to choose the thread count).
+///
+/// # Panics
+///
+/// With [`Backend::Gpu`] where the GPU backend cannot render (see [`try_render`]).
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Frame {
     let mut frame = Frame::new(opts.width, opts.height);
     render_into(scene, opts, &mut frame);
@@ -104,15 +113,59 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Frame {
 }
 
 /// Renders into an existing frame (resized if needed), so a window loop allocates nothing.
+///
+/// # Panics
+///
+/// With [`Backend::Gpu`] where the GPU backend cannot render (see [`try_render_into`]).
 pub fn render_into(scene: &Scene, opts: &RenderOptions, frame: &mut Frame) {
+    if let Err(e) = try_render_into(scene, opts, frame) {
+        panic!("{e}");
+    }
+}
+
+/// Renders `scene`; only [`Backend::Gpu`] can fail (no adapter, a build without the `gpu`
+/// feature, a shader the driver refused).
+pub fn try_render(scene: &Scene, opts: &RenderOptions) -> Result<Frame, BackendError> {
+    let mut frame = Frame::new(opts.width, opts.height);
+    try_render_into(scene, opts, &mut frame)?;
+    Ok(frame)
+}
+
+/// [`try_render`] into an existing frame.
+pub fn try_render_into(scene: &Scene, opts: &RenderOptions, frame: &mut Frame) -> Result<(), BackendError> {
     let start = Instant::now();
     match opts.backend {
         Backend::Scalar => Prepared::<f32>::new(scene).render_into(opts, frame),
         Backend::Simd => Prepared::<SimdLanes>::new(scene).render_into(opts, frame),
         Backend::Reference => *frame = crate::quality::render_reference(scene, opts),
+        Backend::Gpu => gpu_frame(scene, opts, frame)?,
     }
     frame.stats.ms = start.elapsed().as_secs_f64() * 1e3;
+    Ok(())
 }
+
+#[cfg(feature = "gpu")]
+fn gpu_frame(scene: &Scene, opts: &RenderOptions, frame: &mut Frame) -> Result<(), BackendError> {
+    let mut gpu = crate::gpu::shared_gpu().map_err(|e| BackendError(e.0))?;
+    gpu.render_into(scene, opts, frame).map(|_| ()).map_err(|e| BackendError(e.0))
+}
+
+#[cfg(not(feature = "gpu"))]
+fn gpu_frame(_: &Scene, _: &RenderOptions, _: &mut Frame) -> Result<(), BackendError> {
+    Err(BackendError("this build has no GPU backend (build with the `gpu` feature)".into()))
+}
+
+/// Why a backend could not render (only the GPU backend can fail).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BackendError(pub String);
+
+impl fmt::Display for BackendError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BackendError {}
 
 /// A rayon pool with `threads` workers (0 = one per core).
 pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {

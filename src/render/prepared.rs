@@ -330,14 +330,14 @@ fn optional_bands<E: Send>(
 }
 
 /// The nearest and farthest finite depth in `depth` (`None` if there is none).
-fn depth_range(depth: &[f32]) -> Option<(f32, f32)> {
+pub(crate) fn depth_range(depth: &[f32]) -> Option<(f32, f32)> {
     let finite = depth.iter().copied().filter(|d| d.is_finite());
     finite.fold(None, |r, d| Some(r.map_or((d, d), |(lo, hi): (f32, f32)| (lo.min(d), hi.max(d)))))
 }
 
 /// Greys the hits of `frame` by depth over the frame's own range: the nearest white, the
 /// farthest 10 % grey (so it stays apart from a black background); misses keep the background.
-fn grey_by_depth(frame: &mut Frame) {
+pub(crate) fn grey_by_depth(frame: &mut Frame) {
     let Some((lo, hi)) = frame.stats.depth_range else { return };
     let span = (hi - lo).max(f32::MIN_POSITIVE);
     for (px, &d) in frame.rgba.chunks_exact_mut(4).zip(&frame.depth) {

@@ -193,10 +193,15 @@ impl RenderState {
                 self.simd.scene.camera = job.camera;
                 self.simd.render_into(&job.opts, &mut self.frame);
             }
-            Backend::Reference => {
+            Backend::Reference | Backend::Gpu => {
                 let mut s = self.scene.clone();
                 s.camera = job.camera;
-                crate::render::render_into(&s, &job.opts, &mut self.frame);
+                let opts = RenderOptions { backend: job.backend, ..job.opts };
+                // Key 3 opened the GPU before choosing it; a shader the driver refuses is the
+                // one failure left, said once per frame on the terminal.
+                if let Err(e) = crate::render::try_render_into(&s, &opts, &mut self.frame) {
+                    eprintln!("octomarch: {e}");
+                }
             }
         }
         start.elapsed().as_secs_f64() * 1e3
@@ -417,6 +422,14 @@ fn percentile(v: &mut [f64], q: f64) -> f64 {
     v[((v.len() as f64 * q) as usize).min(v.len() - 1)]
 }
 
+/// Whether the GPU backend can render here (it opens the adapter on first use).
+fn gpu_available() -> Result<(), String> {
+    #[cfg(feature = "gpu")]
+    return crate::gpu::shared_gpu().map(|_| ()).map_err(|e| e.0);
+    #[cfg(not(feature = "gpu"))]
+    Err("this build has no GPU backend (build with the `gpu` feature)".into())
+}
+
 /// Keys; returns whether the picture must be redrawn.
 fn handle_keys(window: &mut Window, v: &mut Viewer, dt: f64, scene: &Scene, shots: &mut u32, frame: &Frame) -> bool {
     let mut dirty = false;
@@ -427,7 +440,10 @@ fn handle_keys(window: &mut Window, v: &mut Viewer, dt: f64, scene: &Scene, shot
             Key::R => v.orbit = Orbit::from_camera(&scene.camera),
             Key::Key1 => v.backend = Backend::Scalar,
             Key::Key2 => v.backend = Backend::Simd,
-            Key::Key3 => v.notice = Some("this build has no GPU backend".into()),
+            Key::Key3 => match gpu_available() {
+                Ok(()) => v.backend = Backend::Gpu,
+                Err(e) => v.notice = Some(e),
+            },
             Key::Key4 => v.backend = Backend::Reference,
             Key::V => v.view = (v.view + 1) % VIEWS.len(),
             Key::LeftBracket => v.scale = (v.scale / 1.25).max(0.1),

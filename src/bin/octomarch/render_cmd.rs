@@ -13,8 +13,8 @@ pub fn parse_backend(s: &str) -> Result<Backend, Failure> {
         "scalar" => Ok(Backend::Scalar),
         "simd" => Ok(Backend::Simd),
         "reference" => Ok(Backend::Reference),
-        "gpu" => Err(Failure::input("--backend gpu: this build has no GPU backend (use scalar, simd or reference)")),
-        o => Err(Failure::input(format!("--backend: expected scalar, simd or reference, got '{o}'"))),
+        "gpu" => Ok(Backend::Gpu),
+        o => Err(Failure::input(format!("--backend: expected scalar, simd, gpu or reference, got '{o}'"))),
     }
 }
 
@@ -70,7 +70,9 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
     // The error view compares hit masks, which needs depth.
     let outputs = if error_view { Outputs::ALL } else { Outputs::COLOR };
     let opts = RenderOptions::new(w, h).with_backend(backend).with_view(view).with_outputs(outputs);
-    let mut frame = pool.install(|| octomarch::render(&scene, &opts));
+    let mut frame = pool
+        .install(|| octomarch::try_render(&scene, &opts))
+        .map_err(|e| Failure::input(format!("--backend {backend}: {e}")))?;
     if error_view {
         let reference = pool.install(|| octomarch::render_reference(&scene, &opts));
         let e = octomarch::compare(&frame, &reference);

@@ -1,0 +1,286 @@
+//! The GPU backend: a scene's compute shader ([`compute_shader`]) run through wgpu. Pipelines are
+//! cached by the shader's source, which holds the tree's structure but none of its numbers, so an
+//! animated scene compiles once and then only uploads its parameter buffer each frame.
+
+use crate::render::{Frame, Outputs, RenderOptions, View, grey_by_depth};
+use crate::scene::Scene;
+use crate::shader::{ComputeShader, compute_shader};
+use std::collections::HashMap;
+use std::sync::{Mutex, MutexGuard, OnceLock, PoisonError};
+use std::time::Instant;
+use wgpu::util::DeviceExt;
+
+/// Why the GPU backend cannot render: no adapter, a failed device request, a shader the driver
+/// refused, or a frame larger than the device's buffers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GpuError(pub String);
+
+impl std::fmt::Display for GpuError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+/// How long a GPU frame took.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GpuTimes {
+    /// Upload, dispatch and wait, without reading the pixels back (milliseconds).
+    pub dispatch_ms: f64,
+    /// The same with the read-back into the frame (milliseconds).
+    pub total_ms: f64,
+    /// Whether this frame compiled a new pipeline (its time is in neither figure).
+    pub compiled: bool,
+}
+
+/// A wgpu device with the pipelines compiled so far.
+pub struct Gpu {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter: String,
+    pipelines: HashMap<String, wgpu::ComputePipeline>,
+    buffers: Option<Buffers>,
+}
+
+/// The storage buffers of one frame size.
+struct Buffers {
+    pixels: u64,
+    params: Option<(usize, wgpu::Buffer)>,
+    colour: wgpu::Buffer,
+    depth: wgpu::Buffer,
+    steps: wgpu::Buffer,
+    readback: wgpu::Buffer,
+}
+
+/// Pixels in a compute workgroup's side (`entry.wgsl`'s `@workgroup_size(8, 8)`).
+const GROUP: u32 = 8;
+
+impl Gpu {
+    /// Opens the first adapter wgpu finds (Vulkan, Metal or DX12; `WGPU_BACKEND` overrides). On
+    /// a machine without a GPU, Mesa's lavapipe (`mesa-vulkan-drivers`) is such an adapter.
+    pub fn new() -> Result<Gpu, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if std::env::var_os("WGPU_BACKEND").is_none() {
+            desc.backends = wgpu::Backends::PRIMARY;
+        }
+        let instance = wgpu::Instance::new(desc);
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+            .map_err(|e| {
+                GpuError(format!(
+                    "no GPU adapter found ({e}); install a Vulkan driver (on a machine without a GPU: Mesa's lavapipe, Debian package mesa-vulkan-drivers)"
+                ))
+            })?;
+        let info = adapter.get_info();
+        let limits = wgpu::Limits {
+            max_storage_buffer_binding_size: adapter.limits().max_storage_buffer_binding_size,
+            max_buffer_size: adapter.limits().max_buffer_size,
+            ..wgpu::Limits::default()
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("octomarch"),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError(format!("the GPU adapter {} refused a device: {e}", info.name)))?;
+        let kind = match info.device_type {
+            wgpu::DeviceType::Cpu => ", a CPU rasteriser",
+            _ => "",
+        };
+        let adapter = format!("{} ({:?}{kind})", info.name, info.backend);
+        Ok(Gpu { device, queue, adapter, pipelines: HashMap::new(), buffers: None })
+    }
+
+    /// The adapter's name, backend and kind.
+    pub fn adapter(&self) -> &str {
+        &self.adapter
+    }
+
+    /// Pipelines compiled so far (one per structure of tree, settings and view).
+    pub fn pipelines_compiled(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    /// Renders `scene` into `frame` (resized to `opts`; depth and steps filled when asked or
+    /// when the view needs them), and says how long it took.
+    pub fn render_into(
+        &mut self,
+        scene: &Scene,
+        opts: &RenderOptions,
+        frame: &mut Frame,
+    ) -> Result<GpuTimes, GpuError> {
+        self.run(scene, opts, Some(frame))
+    }
+
+    /// Renders `scene` without reading the pixels back: what a frame shown on the GPU costs.
+    pub fn render_without_readback(&mut self, scene: &Scene, opts: &RenderOptions) -> Result<GpuTimes, GpuError> {
+        self.run(scene, opts, None)
+    }
+
+    fn run(&mut self, scene: &Scene, opts: &RenderOptions, frame: Option<&mut Frame>) -> Result<GpuTimes, GpuError> {
+        let (w, h) = (opts.width, opts.height);
+        let shader = compute_shader(scene, opts.view, w, h).map_err(|e| GpuError(e.0))?;
+        let compiled = self.ensure_pipeline(&shader)?;
+        let start = Instant::now();
+        let pixels = w as u64 * h as u64;
+        self.ensure_buffers(pixels, &shader.params)?;
+        let pipeline = &self.pipelines[&shader.source];
+        let Some(b) = self.buffers.as_ref() else { unreachable!("ensure_buffers made them") };
+        let Some((_, params)) = b.params.as_ref() else { unreachable!("ensure_buffers made them") };
+        self.queue.write_buffer(params, 0, bytemuck::cast_slice(&shader.params));
+        let entries = [
+            wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: b.colour.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: b.depth.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 3, resource: b.steps.as_entire_binding() },
+        ];
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &entries,
+        });
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups(w.div_ceil(GROUP), h.div_ceil(GROUP), 1);
+        }
+        let Some(frame) = frame else {
+            self.queue.submit([enc.finish()]);
+            self.wait()?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            return Ok(GpuTimes { dispatch_ms: ms, total_ms: ms, compiled });
+        };
+        // Depth and steps always come back: the frame's statistics (hits, steps a ray) need them;
+        // the frame keeps them where asked (or where the depth view needs them).
+        let outputs = Outputs { depth: opts.outputs.depth || opts.view == View::Depth, steps: opts.outputs.steps };
+        let bytes = pixels * 4;
+        enc.copy_buffer_to_buffer(&b.colour, 0, &b.readback, 0, bytes);
+        enc.copy_buffer_to_buffer(&b.depth, 0, &b.readback, bytes, bytes);
+        enc.copy_buffer_to_buffer(&b.steps, 0, &b.readback, 2 * bytes, bytes);
+        self.queue.submit([enc.finish()]);
+        self.wait()?;
+        let dispatch_ms = start.elapsed().as_secs_f64() * 1e3;
+        let slice = b.readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.wait()?;
+        frame.resize(w, h, outputs);
+        frame.stats = Default::default();
+        frame.stats.rays = pixels;
+        {
+            let view = slice.get_mapped_range().map_err(|e| GpuError(format!("reading the frame back: {e}")))?;
+            let n = pixels as usize;
+            frame.rgba.copy_from_slice(&view[..4 * n]);
+            let depth: &[f32] = bytemuck::cast_slice(&view[4 * n..8 * n]);
+            let steps: &[u32] = bytemuck::cast_slice(&view[8 * n..12 * n]);
+            frame.stats.hits = depth.iter().filter(|d| d.is_finite()).count() as u64;
+            frame.stats.steps = steps.iter().map(|&s| s as u64).sum();
+            frame.stats.depth_range = crate::render::depth_range(depth);
+            if outputs.depth {
+                frame.depth.copy_from_slice(depth);
+            }
+            for (s, &v) in frame.steps.iter_mut().zip(steps) {
+                *s = v.min(u16::MAX as u32) as u16;
+            }
+        }
+        b.readback.unmap();
+        if opts.view == View::Depth {
+            grey_by_depth(frame);
+        }
+        let total_ms = start.elapsed().as_secs_f64() * 1e3;
+        frame.stats.ms = total_ms;
+        Ok(GpuTimes { dispatch_ms, total_ms, compiled })
+    }
+
+    fn wait(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError(format!("waiting for the GPU: {e}")))
+    }
+
+    /// Compiles the shader's pipeline unless one with the same source exists; returns whether it
+    /// compiled.
+    fn ensure_pipeline(&mut self, shader: &ComputeShader) -> Result<bool, GpuError> {
+        if self.pipelines.contains_key(&shader.source) {
+            return Ok(false);
+        }
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("octomarch scene"),
+            source: wgpu::ShaderSource::Wgsl(shader.source.as_str().into()),
+        });
+        let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("octomarch frame"),
+            layout: None,
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError(format!("the GPU driver refused the scene's shader: {}", error_chain(&e))));
+        }
+        self.pipelines.insert(shader.source.clone(), pipeline);
+        Ok(true)
+    }
+
+    fn ensure_buffers(&mut self, pixels: u64, params: &[f32]) -> Result<(), GpuError> {
+        let limit = self.device.limits().max_storage_buffer_binding_size as u64;
+        if pixels * 4 > limit {
+            return Err(GpuError(format!(
+                "a frame of {pixels} pixels needs {} MiB buffers; this GPU binds at most {} MiB",
+                pixels * 4 >> 20,
+                limit >> 20
+            )));
+        }
+        let storage = |label: &str| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: pixels * 4,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            })
+        };
+        if self.buffers.as_ref().is_none_or(|b| b.pixels != pixels) {
+            self.buffers = Some(Buffers {
+                pixels,
+                params: None,
+                colour: storage("colour"),
+                depth: storage("depth"),
+                steps: storage("steps"),
+                readback: self.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("readback"),
+                    size: pixels * 12,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }),
+            });
+        }
+        let Some(b) = self.buffers.as_mut() else { unreachable!("made above") };
+        if b.params.as_ref().is_none_or(|(n, _)| *n != params.len()) {
+            let buffer = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("params"),
+                contents: bytemuck::cast_slice(params),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            });
+            b.params = Some((params.len(), buffer));
+        }
+        Ok(())
+    }
+}
+
+/// A wgpu error's report (with its causes and the source excerpt) on one line.
+fn error_chain(e: &dyn std::error::Error) -> String {
+    e.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The process's GPU, opened on first use (the error too is kept: there is no adapter to retry).
+pub fn shared_gpu() -> Result<MutexGuard<'static, Gpu>, GpuError> {
+    static GPU: OnceLock<Result<Mutex<Gpu>, GpuError>> = OnceLock::new();
+    match GPU.get_or_init(|| Gpu::new().map(Mutex::new)) {
+        Ok(gpu) => Ok(gpu.lock().unwrap_or_else(PoisonError::into_inner)),
+        Err(e) => Err(e.clone()),
+    }
+}

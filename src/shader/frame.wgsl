@@ -1,0 +1,406 @@
+// One pixel of an octomarch frame: the ray, the march, the normal, the material and the shading,
+// each the shader twin of the CPU's code for one lane (src/march/state.rs, src/shade). The scene's
+// tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
+// generated in front of this file. Points are relative to the camera's eye, which is the origin.
+
+// march::PROBE, PROBE_MAX, CONVERGED, MIN_SLOPE, SLOPE_STEP, CAP_HIT_FACTOR, and the f32 floor of ε.
+const PROBE: f32 = 0.25;
+const PROBE_MAX: f32 = 4.0;
+const CONVERGED: f32 = 0.125;
+const MIN_SLOPE: f32 = 0.25;
+const SLOPE_STEP: f32 = 16.0;
+const CAP_HIT_FACTOR: f32 = 16.0;
+const EPS_FLOOR: f32 = 9.5367431640625e-7;
+
+// What a march found (march::MarchResult for one ray).
+struct Marched {
+    t: f32,
+    steps: f32,
+    hit: bool,
+    exhausted: bool,
+}
+
+// The colour of a pixel with the ray's outcome.
+struct Pixel {
+    rgb: vec3<f32>,
+    t: f32,
+    steps: f32,
+    hit: bool,
+}
+
+// A NaN test the compiler may not fold away (WGSL lets it assume there are none).
+fn is_nan(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7fffffffu) > 0x7f800000u;
+}
+
+// MarchParams::epsilon: the hit threshold at distance t.
+fn epsilon_at(t: f32, eps_rel: f32) -> f32 {
+    return max(c_eps_abs() + eps_rel * t, EPS_FLOOR * t);
+}
+
+// state::slope_at: the distance's gradient length by forward differences of step h.
+fn slope_at(p: vec3<f32>, d: f32, h: f32) -> f32 {
+    let inv: f32 = 1.0 / h;
+    let dx: f32 = (sdf(vec3(p.x + h, p.y, p.z)) - d) * inv;
+    let dy: f32 = (sdf(vec3(p.x, p.y + h, p.z)) - d) * inv;
+    let dz: f32 = (sdf(vec3(p.x, p.y, p.z + h)) - d) * inv;
+    return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// LaneState::close_grazing: where the last two distances, extrapolated, reach zero before the
+// ray's end, the point just past the root is tried, and a sign change is bisected onto the
+// surface. Returns (t, 1) for a hit, (0, 0) otherwise.
+fn close_grazing(dir: vec3<f32>, last_t: f32, prev_d: f32, last_step: f32, t1: f32, eps_rel: f32) -> vec2<f32> {
+    if (!(last_step > 0.0)) {
+        return vec2(0.0, 0.0);
+    }
+    let d_last: f32 = sdf(dir * last_t);
+    let slope: f32 = (prev_d - d_last) / last_step;
+    let root: f32 = last_t + d_last / max(slope, 1e-30);
+    let beyond: f32 = root + (root - last_t) * 0.25 + epsilon_at(root, eps_rel);
+    if (!(slope > 0.0 && d_last > 0.0 && beyond < t1)) {
+        return vec2(0.0, 0.0);
+    }
+    if (!(sdf(dir * beyond) < 0.0)) {
+        return vec2(0.0, 0.0);
+    }
+    var lo: f32 = last_t;
+    var hi: f32 = beyond;
+    for (var i: u32 = 0u; i < 32u; i = i + 1u) {
+        let mid: f32 = (lo + hi) * 0.5;
+        if (sdf(dir * mid) < 0.0) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if (!(hi - lo > epsilon_at(lo, eps_rel))) {
+            break;
+        }
+    }
+    return vec2(lo, 1.0);
+}
+
+// march::march for one ray from the origin along `dir`, t in [t0, t1): LaneState::step each
+// step, the grazing checks, the step cap's rule and the refinement of hits.
+fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
+    var t: f32 = t0;
+    var alive: bool = t0 < t1;
+    var hit: bool = false;
+    var exhausted: bool = false;
+    var steps: f32 = 0.0;
+    var w: f32 = c_omega();
+    var prev_d: f32 = 0.0;
+    var prev_step: f32 = 0.0;
+    var last_step: f32 = 0.0;
+    var best_err: f32 = 1e38;
+    var best_t: f32 = t0;
+    var probing: bool = false;
+    var probe_from: f32 = t0;
+    var probe_d: f32 = 0.0;
+    var reach: f32 = PROBE;
+    var looking: bool = false;
+    var look_from: f32 = t0;
+    let max_steps: u32 = u32(c_max_steps());
+    var n: u32 = 0u;
+    while (alive && n < max_steps) {
+        n = n + 1u;
+        let d: f32 = sdf(dir * t);
+        steps = steps + 1.0;
+        var ok: bool = true;
+        if (OVER_RELAX) {
+            if (abs(d) + abs(prev_d) < prev_step) {
+                // Overshot: back to the last point known safe, without over-relaxation.
+                t = t - prev_step + prev_d;
+                w = 1.0;
+                prev_step = 0.0;
+                ok = false;
+            }
+        }
+        if (CAP_BEST && ok) {
+            let err: f32 = d / max(t, 1e-30);
+            if (err < best_err) {
+                best_err = err;
+                best_t = t;
+            }
+        }
+        let eps: f32 = epsilon_at(t, eps_rel);
+        var h: bool = false;
+        var advance: f32 = w * d;
+        var aside: bool = false;
+        if (REFINE) {
+            var close: bool = ok && d < eps * CONVERGED;
+            if (SLOPE_CHECK && close && d > 0.0) {
+                close = slope_at(dir * t, d, eps * SLOPE_STEP) >= MIN_SLOPE;
+            }
+            let probed: bool = ok && probing;
+            let looked: bool = ok && looking;
+            let look_hit: bool = looked && close;
+            let look_miss: bool = looked && !close;
+            let crossed: bool = probed && (d <= 0.0 || close);
+            let span: f32 = t - probe_from;
+            let gap: bool = probed && !crossed && probe_d + d < span;
+            let to_gap: f32 = (probe_d - d - span) * 0.5;
+            let plain: bool = ok && !looked && !crossed && !gap;
+            let converged: bool = plain && close;
+            h = look_hit || crossed || converged;
+            if (crossed) {
+                t = probe_from;
+            }
+            let probe: bool = plain && !converged && d < eps;
+            let back: f32 = look_from - t;
+            looking = gap;
+            if (gap) {
+                look_from = t;
+            }
+            probing = probe;
+            if (probe) {
+                probe_from = t;
+                probe_d = d;
+            }
+            aside = probe || gap || look_miss;
+            advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, gap);
+            let doubled: f32 = min(reach + reach, PROBE_MAX);
+            reach = select(select(PROBE, reach, gap || look_miss), doubled, probe);
+        } else {
+            h = ok && d < eps;
+        }
+        hit = hit || h;
+        ok = ok && !h;
+        if (ok) {
+            prev_d = d;
+            prev_step = select(advance, 0.0, aside);
+            if (advance > 0.0) {
+                last_step = advance;
+            }
+            t = t + advance;
+        }
+        alive = alive && !h && !(ok && t >= t1);
+        if (GRAZING_CHECK > 0u && alive && n % max(GRAZING_CHECK, 1u) == 0u) {
+            let closed: vec2<f32> = close_grazing(dir, t, prev_d, last_step, t1, eps_rel);
+            if (closed.y > 0.0) {
+                t = closed.x;
+                hit = true;
+                alive = false;
+            }
+        }
+    }
+    if (alive) {
+        // LaneState::retire_capped.
+        exhausted = true;
+        if (CAP_BEST) {
+            let best_d: f32 = best_err * max(best_t, 1e-30);
+            if (best_d < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel)) {
+                t = best_t;
+                hit = true;
+            } else {
+                let closed: vec2<f32> = close_grazing(dir, t, prev_d, last_step, t1, eps_rel);
+                if (closed.y > 0.0) {
+                    t = closed.x;
+                    hit = true;
+                }
+            }
+        }
+    }
+    if (REFINE && hit) {
+        // refine_hits: one more sphere step onto the surface.
+        let d: f32 = sdf(dir * t);
+        if (d > 0.0) {
+            t = t + d;
+        }
+    }
+    return Marched(t, steps, hit, exhausted);
+}
+
+// shade::normal: the tetrahedral stencil or central differences.
+fn normal_at(p: vec3<f32>) -> vec3<f32> {
+    let h: f32 = c_normal_eps();
+    if (NORMALS_TETRA) {
+        let k0: vec3<f32> = vec3(1.0, -1.0, -1.0);
+        let k1: vec3<f32> = vec3(-1.0, -1.0, 1.0);
+        let k2: vec3<f32> = vec3(-1.0, 1.0, -1.0);
+        let k3: vec3<f32> = vec3(1.0, 1.0, 1.0);
+        let g: vec3<f32> = k0 * sdf(p + k0 * h) + k1 * sdf(p + k1 * h) + k2 * sdf(p + k2 * h) + k3 * sdf(p + k3 * h);
+        return normalize_or_zero(g);
+    }
+    let dx: f32 = sdf(p + vec3(h, 0.0, 0.0)) - sdf(p - vec3(h, 0.0, 0.0));
+    let dy: f32 = sdf(p + vec3(0.0, h, 0.0)) - sdf(p - vec3(0.0, h, 0.0));
+    let dz: f32 = sdf(p + vec3(0.0, 0.0, h)) - sdf(p - vec3(0.0, 0.0, h));
+    return normalize_or_zero(vec3(dx, dy, dz));
+}
+
+// shade::ambient_occlusion: five samples along the normal out to AO_REACH.
+fn occlusion_at(p: vec3<f32>, n: vec3<f32>) -> f32 {
+    var occ: f32 = 0.0;
+    var sca: f32 = 1.0;
+    for (var i: u32 = 0u; i < 5u; i = i + 1u) {
+        let h: f32 = 0.01 + (0.13 - 0.01) * f32(i) / 4.0;
+        occ = occ + (h - sdf(p + n * h)) * sca;
+        sca = sca * 0.95;
+    }
+    return clamp(1.0 - 3.0 * c_ao_strength() * occ, 0.0, 1.0);
+}
+
+// shadow::longest_step.
+fn shadow_longest_step(t: f32) -> f32 {
+    return max(0.5, t * 0.2);
+}
+
+// shade::soft_shadow for one ray (the open-space skips change no result, so they are left out):
+// the smallest k·d/t over the march towards the light, with the dips between samples looked at.
+fn soft_shadow(p: vec3<f32>, l: vec3<f32>, max_t: f32, k: f32) -> f32 {
+    var res: f32 = 1.0;
+    var t: f32 = 1e-3;
+    var previous: f32 = 1e6;
+    var s: f32 = 1.0;
+    var taken: f32 = 0.0;
+    var marching: bool = true;
+    var looking: bool = false;
+    var between: f32 = 1.0;
+    while (marching || looking) {
+        let d: f32 = sdf(p + l * select(t, between, looking));
+        if (looking) {
+            res = min(res, k * d / between);
+        }
+        let sampled: bool = marching && !looking;
+        let here: f32 = min(res, k * d / t);
+        // shadow::lowest_between.
+        let y: f32 = clamp((s + d - previous) * 0.5, 0.0, s);
+        let dip: f32 = k * max(max(d - y, previous - (s - y)), 0.0) / (t - y);
+        looking = sampled && dip < here && y > 0.0 && y < s;
+        if (looking) {
+            between = t - y;
+        }
+        if (sampled) {
+            res = here;
+            let advance: f32 = clamp(d, 1e-3, shadow_longest_step(t));
+            previous = d;
+            s = advance;
+            t = t + advance;
+            taken = taken + 1.0;
+        }
+        marching = marching && res > 1e-3 && t < max_t && taken < 256.0;
+    }
+    return clamp(res, 0.0, 1.0);
+}
+
+// packet::light_visibility: light i's visibility from a hit point with normal n.
+fn light_visibility(p: vec3<f32>, n: vec3<f32>, i: u32, l: vec3<f32>) -> f32 {
+    if (!SHADOWS || dot(l, n) < 0.0) {
+        return 1.0;
+    }
+    let reach: f32 = length(light_pos(i) - p);
+    return soft_shadow(p + n * 2e-3, l, reach, c_shadow_k());
+}
+
+// shade::shade_material: the article's Phong model; the eye is the origin.
+fn shade_material(m: Mat, p: vec3<f32>, n: vec3<f32>, occlusion: f32) -> vec3<f32> {
+    if (m.kind == 0u) {
+        return m.ka;
+    }
+    var ka: vec3<f32> = m.ka;
+    var kd: vec3<f32> = m.kd;
+    if (m.kind == 2u) {
+        ka = (n + vec3(1.0)) * 0.5;
+        kd = ka;
+    }
+    var colour: vec3<f32> = c_ambient() * ka * occlusion;
+    let v: vec3<f32> = normalize_or_zero(-p);
+    for (var i: u32 = 0u; i < N_LIGHTS; i = i + 1u) {
+        let l: vec3<f32> = normalize_or_zero(light_pos(i) - p);
+        let dot_ln: f32 = dot(l, n);
+        let r: vec3<f32> = normalize_or_zero(n * (2.0 * dot_ln) - l);
+        let dot_rv: f32 = dot(r, v);
+        let lit: bool = dot_ln >= 0.0;
+        var spec: f32 = 0.0;
+        if (lit && dot_rv >= 0.0) {
+            spec = select(0.0, exp(log(dot_rv) * m.shininess), dot_rv > 0.0);
+        }
+        var vis: f32 = 1.0;
+        if (lit) {
+            vis = light_visibility(p, n, i, l);
+        }
+        colour = colour + (kd * select(0.0, dot_ln, lit) + m.ks * spec) * light_intensity(i) * vis;
+    }
+    return colour;
+}
+
+// frame::heat: the steps view's ramp (black, red, yellow, white).
+fn heat(x0: f32) -> vec3<f32> {
+    let x: f32 = clamp(x0, 0.0, 1.0) * 3.0;
+    return vec3(min(x, 1.0), clamp(x - 1.0, 0.0, 1.0), clamp(x - 2.0, 0.0, 1.0));
+}
+
+// The shown colour of a hit at p with normal n (the frame's view).
+fn hit_colour(p: vec3<f32>, n: vec3<f32>, t: f32) -> vec3<f32> {
+    if (VIEW == 1u) {
+        return (n + vec3(1.0)) * 0.5;
+    }
+    if (VIEW == 2u) {
+        var sum: f32 = 0.0;
+        for (var i: u32 = 0u; i < N_LIGHTS; i = i + 1u) {
+            let l: vec3<f32> = normalize_or_zero(light_pos(i) - p);
+            if (dot(l, n) >= 0.0) {
+                sum = sum + light_visibility(p, n, i, l);
+            }
+        }
+        return vec3(sum / max(f32(N_LIGHTS), 1.0));
+    }
+    if (VIEW == 3u) {
+        return c_background();
+    }
+    var occlusion: f32 = 1.0;
+    if (AO) {
+        occlusion = occlusion_at(p, n);
+    }
+    let id: u32 = u32(max(material_id(p), 0.0) + 0.5);
+    var colour: vec3<f32> = shade_material(material(id), p, n, occlusion);
+    if (FOG) {
+        let fog: vec3<f32> = c_fog_colour();
+        colour = fog + (colour - fog) * exp(-(t * c_fog_density()));
+    }
+    return colour;
+}
+
+// 1/d for a slab test, with directions within 1e-20 of parallel taken as 1e-20.
+fn slab_inverse(d: f32) -> f32 {
+    return 1.0 / select(d, 1e-20, abs(d) < 1e-20);
+}
+
+// Pixel (x, y), y = 0 the top row, of a frame of `res` pixels (Camera::rays and RayGen::dir).
+fn render_pixel(x: f32, y: f32, res: vec2<f32>) -> Pixel {
+    let tan_half: f32 = c_tan_half_fov();
+    let z: f32 = res.y * 0.5 / tan_half;
+    let vx: f32 = x + (0.5 - res.x * 0.5);
+    let vy: f32 = (res.y * 0.5 - 0.5) - y;
+    let dir: vec3<f32> = normalize_or_zero(c_cam_side() * vx + c_cam_up() * vy + c_cam_forward() * z);
+    let eps_rel: f32 = c_eps_per_pixel() * (2.0 * tan_half / res.y);
+    var t0: f32 = c_min_dist();
+    var t1: f32 = c_max_dist();
+    if (CLIP) {
+        // RayClip::interval: the slabs of the scene's box.
+        let inv: vec3<f32> = vec3(slab_inverse(dir.x), slab_inverse(dir.y), slab_inverse(dir.z));
+        let ta: vec3<f32> = c_clip_min() * inv;
+        let tb: vec3<f32> = c_clip_max() * inv;
+        let lo: vec3<f32> = min(ta, tb);
+        let hi: vec3<f32> = max(ta, tb);
+        t0 = max(t0, max(max(lo.x, lo.y), max(lo.z, 0.0)));
+        t1 = min(t1, min(hi.x, min(hi.y, hi.z)));
+    }
+    let m: Marched = march(dir, t0, t1, eps_rel);
+    var rgb: vec3<f32> = c_background();
+    if (m.hit) {
+        let p: vec3<f32> = dir * m.t;
+        var n: vec3<f32> = vec3(0.0);
+        if (NEEDS_NORMALS) {
+            n = normal_at(p);
+        }
+        let c: vec3<f32> = hit_colour(p, n, m.t);
+        if (!(is_nan(c.x) || is_nan(c.y) || is_nan(c.z))) {
+            rgb = c;
+        }
+    }
+    if (VIEW == 4u) {
+        rgb = heat(m.steps / c_max_steps());
+    }
+    return Pixel(rgb, m.t, m.steps, m.hit);
+}

@@ -1,0 +1,178 @@
+//! A scene as shader code: its tree (see `tree.rs`), then its settings, lights and materials as
+//! constants and accessor functions in front of `frame.wgsl`. What changes the code is structure
+//! (the tree's shape, which settings are on, how many lights and materials, the view); what
+//! changes each frame (camera, numbers of the tree, lights, colours) is numbers.
+
+use super::numbers::Numbers;
+use super::tree::TreeCode;
+use crate::march::{EpsilonMode, StepCap};
+use crate::render::View;
+use crate::scene::Scene;
+use crate::sdf::{Material, Sdf, relocate, simplify};
+use crate::shade::NormalMode;
+use glam::DVec3;
+use std::fmt::Write;
+
+/// The prelude of formulas, then the frame's march and shading.
+pub(crate) const PRELUDE: &str = include_str!("prelude.wgsl");
+pub(crate) const FRAME: &str = include_str!("frame.wgsl");
+
+/// Parameter-buffer slots the compute entry point reads (the frame's size), ahead of the rest.
+pub(crate) const SIZE_SLOTS: usize = 2;
+
+/// Generated code for a scene and the numbers it reads.
+pub(crate) struct SceneCode {
+    /// Constants, accessors, lights, materials and the tree's functions.
+    pub code: String,
+    /// The parameter buffer (empty when numbers are written in place).
+    pub numbers: Numbers,
+}
+
+/// Largest tree the shader generator takes: each node is a function, and shader compilers inline
+/// them all.
+pub const MAX_SHADER_NODES: usize = 20_000;
+
+/// The code of `scene` seen in `view` (numbers in the buffer, or in place with `inline`).
+pub(crate) fn scene_code(scene: &Scene, view: View, inline: bool) -> Result<SceneCode, String> {
+    let mut numbers = if inline { Numbers::inline() } else { Numbers::buffer() };
+    if !inline {
+        for _ in 0..SIZE_SLOTS {
+            numbers.num(0.0);
+        }
+    }
+    let origin = scene.camera.eye;
+    let tree = relocate(&simplify(&scene.sdf), -origin);
+    if tree.node_count() > MAX_SHADER_NODES {
+        return Err(format!(
+            "the tree has {} nodes after simplification; the shader generator takes at most {MAX_SHADER_NODES}",
+            tree.node_count()
+        ));
+    }
+    let mut tree_code = TreeCode::new(&mut numbers);
+    tree_code.distance(&tree);
+    let materials = tree_code.material_lookup(&tree, &scene.default_material);
+    let tree_functions = tree_code.into_code();
+    let needs_normals = materials.iter().any(|m| m.needs_normal());
+    let mut code = settings(scene, view, &tree, needs_normals, &mut numbers);
+    code.push_str(&material_table(&materials, &mut numbers));
+    code.push_str(&tree_functions);
+    Ok(SceneCode { code, numbers })
+}
+
+/// Constants and accessors for the march, camera, lighting and view.
+fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut Numbers) -> String {
+    let m = &scene.march;
+    let l = &scene.lighting;
+    let mut s = String::new();
+    let fog = l.fog.filter(|_| view == View::Color);
+    let needs_normals = matches!(view, View::Normals | View::Shadows) || (view == View::Color && needs_normals);
+    let consts: [(&str, &str, String); 13] = [
+        ("OVER_RELAX", "bool", (m.omega > 1.0).to_string()),
+        ("CAP_BEST", "bool", (m.step_cap == StepCap::Best).to_string()),
+        ("REFINE", "bool", m.refine.to_string()),
+        ("SLOPE_CHECK", "bool", tree.has_loose_bound().to_string()),
+        ("GRAZING_CHECK", "u32", format!("{}u", grazing_check(scene))),
+        ("NORMALS_TETRA", "bool", (scene.normals.mode == NormalMode::Tetra).to_string()),
+        ("NEEDS_NORMALS", "bool", needs_normals.to_string()),
+        ("SHADOWS", "bool", l.shadows.is_some().to_string()),
+        ("AO", "bool", l.ao.is_some().to_string()),
+        ("FOG", "bool", fog.is_some().to_string()),
+        ("CLIP", "bool", m.bounds.to_string()),
+        ("VIEW", "u32", format!("{}u", view_index(view))),
+        ("N_LIGHTS", "u32", format!("{}u", l.lights.len())),
+    ];
+    for (name, ty, value) in consts {
+        let _ = writeln!(s, "const {name}: {ty} = {value};");
+    }
+    s.push('\n');
+    let (side, up, forward) = scene.camera.basis();
+    let eps_per_pixel = if m.epsilon_mode == EpsilonMode::Pixel { m.epsilon } else { 0.0 };
+    let eps_abs = if m.epsilon_mode == EpsilonMode::Absolute { m.epsilon } else { 0.0 };
+    // Hits are accepted up to ε(t) outside the surface: the clip box is widened by the largest ε
+    // (as the CPU's `Prepared` widens it).
+    let slack = eps_abs + eps_per_pixel * std::f64::consts::PI * m.max_dist + 1e-6;
+    let clip = tree.bounds().expand(slack);
+    let background = fog.map_or(scene.background, |f| f.colour);
+    let scalars: [(&str, f64); 11] = [
+        ("eps_abs", eps_abs),
+        ("eps_per_pixel", eps_per_pixel),
+        ("min_dist", m.min_dist),
+        ("max_dist", m.max_dist),
+        ("omega", m.omega),
+        ("max_steps", m.max_steps as f64),
+        ("tan_half_fov", (scene.camera.fov_y.to_radians() * 0.5).tan()),
+        ("normal_eps", scene.normals.epsilon),
+        ("shadow_k", l.shadows.unwrap_or(1.0)),
+        ("ao_strength", l.ao.unwrap_or(0.0)),
+        ("fog_density", fog.map_or(0.0, |f| f.density)),
+    ];
+    for (name, value) in scalars {
+        let _ = writeln!(s, "fn c_{name}() -> f32 {{\n    return {};\n}}", n.num(value));
+    }
+    let vectors: [(&str, DVec3); 8] = [
+        ("cam_side", side),
+        ("cam_up", up),
+        ("cam_forward", forward),
+        ("clip_min", clip.min),
+        ("clip_max", clip.max),
+        ("background", background),
+        ("ambient", l.ambient),
+        ("fog_colour", fog.map_or(DVec3::ZERO, |f| f.colour)),
+    ];
+    for (name, v) in vectors {
+        let _ = writeln!(s, "fn c_{name}() -> vec3<f32> {{\n    return {};\n}}", n.vec3(v));
+    }
+    s.push('\n');
+    let origin = scene.camera.eye;
+    let mut pos = String::from("fn light_pos(i: u32) -> vec3<f32> {\n");
+    let mut intensity = String::from("fn light_intensity(i: u32) -> vec3<f32> {\n");
+    for (i, light) in l.lights.iter().enumerate() {
+        let _ = writeln!(pos, "    if (i == {i}u) {{\n        return {};\n    }}", n.vec3(light.pos - origin));
+        let _ = writeln!(intensity, "    if (i == {i}u) {{\n        return {};\n    }}", n.vec3(light.intensity));
+    }
+    s.push_str(&pos);
+    s.push_str("    return vec3(0.0);\n}\n");
+    s.push_str(&intensity);
+    s.push_str("    return vec3(0.0);\n}\n\n");
+    s
+}
+
+/// The `fn material(id)` table.
+pub(crate) fn material_table(materials: &[Material], n: &mut Numbers) -> String {
+    let mut s = String::from("fn material(id: u32) -> Mat {\n");
+    let zero = DVec3::ZERO;
+    for (i, m) in materials.iter().enumerate() {
+        let (kind, ka, kd, ks, shininess) = match m {
+            Material::Unlit(c) => (0, *c, zero, zero, 1.0),
+            Material::Phong { ka, kd, ks, shininess } => (1, *ka, *kd, *ks, *shininess),
+            Material::NormalPhong { ks, shininess } => (2, zero, zero, *ks, *shininess),
+        };
+        let fields = format!("{kind}u, {}, {}, {}, {}", n.vec3(ka), n.vec3(kd), n.vec3(ks), n.num(shininess));
+        if i + 1 == materials.len() {
+            let _ = writeln!(s, "    return Mat({fields});");
+        } else {
+            let _ = writeln!(s, "    if (id == {i}u) {{\n        return Mat({fields});\n    }}");
+        }
+    }
+    s + "}\n\n"
+}
+
+/// The CPU's grazing-check period (`MarchParams::new`).
+fn grazing_check(scene: &Scene) -> u32 {
+    let m = &scene.march;
+    if m.step_cap == StepCap::Best && m.max_steps > crate::march::GRAZING_CHECK {
+        crate::march::GRAZING_CHECK
+    } else {
+        0
+    }
+}
+
+fn view_index(view: View) -> u32 {
+    match view {
+        View::Color => 0,
+        View::Normals => 1,
+        View::Shadows => 2,
+        View::Depth => 3,
+        View::Steps => 4,
+    }
+}
