@@ -184,7 +184,7 @@ pub use render::{
 // The GPU backend and exported shaders: the same tree as WGSL (and GLSL for Shadertoy).
 #[cfg(feature = "gpu")]
 pub use gpu::{Gpu, GpuError, GpuTimes, shared_gpu};
-pub use shader::{ComputeShader, MAX_SHADER_NODES, ShaderError, compute_shader, export_glsl, export_wgsl};
+pub use shader::{ComputeShader, MAX_SHADER_NODES, ShaderError, compute_shader, eval_shader, export_glsl, export_wgsl};
 #[cfg(feature = "window")]
 pub use window::{Orbit, WINDOW_KEYS, WindowConfig, WindowError, WindowReport, display_available, run_window};
 

@@ -4,7 +4,8 @@
 
 use crate::render::{Frame, Outputs, RenderOptions, View, grey_by_depth};
 use crate::scene::Scene;
-use crate::shader::{ComputeShader, compute_shader};
+use crate::sdf::Sdf;
+use crate::shader::{ComputeShader, compute_shader, eval_shader};
 use std::collections::HashMap;
 use std::sync::{Mutex, MutexGuard, OnceLock, PoisonError};
 use std::time::Instant;
@@ -52,6 +53,9 @@ struct Buffers {
     steps: wgpu::Buffer,
     readback: wgpu::Buffer,
 }
+
+/// A triangle covering the viewport, for image shaders.
+const FULL_SCREEN: &str = "@vertex\nfn main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {\n    let x = f32(i & 1u) * 4.0 - 1.0;\n    let y = f32(i >> 1u) * 4.0 - 1.0;\n    return vec4<f32>(x, y, 0.0, 1.0);\n}\n";
 
 /// Pixels in a compute workgroup's side (`entry.wgsl`'s `@workgroup_size(8, 8)`).
 const GROUP: u32 = 8;
@@ -191,6 +195,170 @@ impl Gpu {
         let total_ms = start.elapsed().as_secs_f64() * 1e3;
         frame.stats.ms = total_ms;
         Ok(GpuTimes { dispatch_ms, total_ms, compiled })
+    }
+
+    /// Distances of `tree` (as given; the renderer simplifies first) at `points`, evaluated by
+    /// the generated WGSL: what the GPU evaluator test checks against the f64 oracle.
+    pub fn evaluate(&mut self, tree: &Sdf, points: &[[f32; 3]]) -> Result<Vec<f32>, GpuError> {
+        if points.is_empty() {
+            return Ok(Vec::new());
+        }
+        let shader = eval_shader(tree).map_err(|e| GpuError(e.0))?;
+        self.ensure_pipeline(&shader)?;
+        let pipeline = &self.pipelines[&shader.source];
+        let init = |label: &str, contents: &[u8], usage: wgpu::BufferUsages| {
+            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        let storage = wgpu::BufferUsages::STORAGE;
+        let params = init("params", bytemuck::cast_slice(&shader.params), storage);
+        let input = init("points", bytemuck::cast_slice(points), storage);
+        let bytes = points.len() as u64 * 4;
+        let output = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("distances"),
+            size: bytes,
+            usage: storage | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let entries = [
+            wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: input.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: output.as_entire_binding() },
+        ];
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &entries,
+        });
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups((points.len() as u32).div_ceil(64), 1, 1);
+        }
+        enc.copy_buffer_to_buffer(&output, 0, &readback, 0, bytes);
+        self.queue.submit([enc.finish()]);
+        let slice = readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.wait()?;
+        let view = slice.get_mapped_range().map_err(|e| GpuError(format!("reading distances back: {e}")))?;
+        Ok(bytemuck::cast_slice(&view).to_vec())
+    }
+
+    /// Renders a Shadertoy image shader (`mainImage`, `iResolution`, `iTime`) at `width` ×
+    /// `height` and returns its RGBA8 pixels, rows top first: how the tests check that an
+    /// exported shader compiles (through naga's GLSL front end) and draws the scene's picture.
+    pub fn run_shadertoy(&mut self, glsl: &str, width: u32, height: u32, time: f32) -> Result<Vec<u8>, GpuError> {
+        let fragment = format!(
+            "#version 450\nlayout(set = 0, binding = 0) uniform Shadertoy {{ vec3 iResolution; float iTime; int iFrame; }};\nlayout(location = 0) out vec4 outColor;\n{glsl}\nvoid main() {{\n    vec4 c = vec4(0.0);\n    // Shadertoy's fragCoord counts rows from the bottom, Vulkan's from the top.\n    mainImage(c, vec2(gl_FragCoord.x, iResolution.y - gl_FragCoord.y));\n    outColor = c;\n}}\n"
+        );
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let vs = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("full-screen triangle"),
+            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN.into()),
+        });
+        let fs = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shadertoy image"),
+            source: wgpu::ShaderSource::Glsl {
+                shader: fragment.into(),
+                stage: wgpu::naga::ShaderStage::Fragment,
+                defines: &[],
+            },
+        });
+        let format = wgpu::TextureFormat::Rgba8Unorm;
+        let pipeline = self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadertoy"),
+            layout: None,
+            vertex: wgpu::VertexState {
+                module: &vs,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &fs,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                targets: &[Some(format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError(format!("the GLSL shader was refused: {}", error_chain(&e))));
+        }
+        let uniforms: [f32; 8] = [width as f32, height as f32, 1.0, time, 0.0, 0.0, 0.0, 0.0];
+        let uniform = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("shadertoy uniforms"),
+            contents: bytemuck::cast_slice(&uniforms),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+        });
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadertoy target"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let row = (width * 4).div_ceil(256) * 256;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadertoy readback"),
+            size: row as u64 * height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let target = texture.create_view(&Default::default());
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: None,
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            });
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        enc.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: None },
+            },
+            size,
+        );
+        self.queue.submit([enc.finish()]);
+        let slice = readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.wait()?;
+        let view = slice.get_mapped_range().map_err(|e| GpuError(format!("reading the image back: {e}")))?;
+        Ok(view.chunks(row as usize).flat_map(|r| &r[..width as usize * 4]).copied().collect())
     }
 
     fn wait(&self) -> Result<(), GpuError> {

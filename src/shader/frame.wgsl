@@ -38,13 +38,24 @@ fn epsilon_at(t: f32, eps_rel: f32) -> f32 {
     return max(c_eps_abs() + eps_rel * t, EPS_FLOOR * t);
 }
 
+// The offset h along axis a (0, 1, 2).
+fn axis_offset(a: u32, h: f32) -> vec3<f32> {
+    return vec3(select(0.0, h, a == 0u), select(0.0, h, a == 1u), select(0.0, h, a == 2u));
+}
+
 // state::slope_at: the distance's gradient length by forward differences of step h.
+//
+// Every loop that evaluates the tree starts at `loop_start()`, 0 but not known to the compiler:
+// shader compilers inline the tree at every call and unroll loops of known trip count, and one
+// copy of a large tree per iteration made compiling a showcase frame take minutes.
 fn slope_at(p: vec3<f32>, d: f32, h: f32) -> f32 {
     let inv: f32 = 1.0 / h;
-    let dx: f32 = (sdf(vec3(p.x + h, p.y, p.z)) - d) * inv;
-    let dy: f32 = (sdf(vec3(p.x, p.y + h, p.z)) - d) * inv;
-    let dz: f32 = (sdf(vec3(p.x, p.y, p.z + h)) - d) * inv;
-    return sqrt(dx * dx + dy * dy + dz * dz);
+    var sum: f32 = 0.0;
+    for (var a: u32 = loop_start(); a < 3u; a = a + 1u) {
+        let g: f32 = (sdf(p + axis_offset(a, h)) - d) * inv;
+        sum = sum + g * g;
+    }
+    return sqrt(sum);
 }
 
 // LaneState::close_grazing: where the last two distances, extrapolated, reach zero before the
@@ -54,27 +65,32 @@ fn close_grazing(dir: vec3<f32>, last_t: f32, prev_d: f32, last_step: f32, t1: f
     if (!(last_step > 0.0)) {
         return vec2(0.0, 0.0);
     }
-    let d_last: f32 = sdf(dir * last_t);
-    let slope: f32 = (prev_d - d_last) / last_step;
-    let root: f32 = last_t + d_last / max(slope, 1e-30);
-    let beyond: f32 = root + (root - last_t) * 0.25 + epsilon_at(root, eps_rel);
-    if (!(slope > 0.0 && d_last > 0.0 && beyond < t1)) {
-        return vec2(0.0, 0.0);
-    }
-    if (!(sdf(dir * beyond) < 0.0)) {
-        return vec2(0.0, 0.0);
-    }
+    // One evaluation a pass: the last point, the point past the root, then up to 32 bisections.
     var lo: f32 = last_t;
-    var hi: f32 = beyond;
-    for (var i: u32 = 0u; i < 32u; i = i + 1u) {
-        let mid: f32 = (lo + hi) * 0.5;
-        if (sdf(dir * mid) < 0.0) {
-            hi = mid;
+    var hi: f32 = last_t;
+    for (var i: u32 = loop_start(); i < 34u; i = i + 1u) {
+        let at: f32 = select(select((lo + hi) * 0.5, hi, i == 1u), last_t, i == 0u);
+        let d: f32 = sdf(dir * at);
+        if (i == 0u) {
+            let slope: f32 = (prev_d - d) / last_step;
+            let root: f32 = last_t + d / max(slope, 1e-30);
+            hi = root + (root - last_t) * 0.25 + epsilon_at(root, eps_rel);
+            if (!(slope > 0.0 && d > 0.0 && hi < t1)) {
+                return vec2(0.0, 0.0);
+            }
+        } else if (i == 1u) {
+            if (!(d < 0.0)) {
+                return vec2(0.0, 0.0);
+            }
         } else {
-            lo = mid;
-        }
-        if (!(hi - lo > epsilon_at(lo, eps_rel))) {
-            break;
+            if (d < 0.0) {
+                hi = at;
+            } else {
+                lo = at;
+            }
+            if (!(hi - lo > epsilon_at(lo, eps_rel))) {
+                break;
+            }
         }
     }
     return vec2(lo, 1.0);
@@ -102,6 +118,9 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     var look_from: f32 = t0;
     let max_steps: u32 = u32(c_max_steps());
     var n: u32 = 0u;
+    // Stepping stops for a grazing check or the cap, both handled below, so the tree's code
+    // appears once for them (see `loop_start`).
+    while (alive) {
     while (alive && n < max_steps) {
         n = n + 1u;
         let d: f32 = sdf(dir * t);
@@ -175,31 +194,40 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
             t = t + advance;
         }
         alive = alive && !h && !(ok && t >= t1);
-        if (GRAZING_CHECK > 0u && alive && n % max(GRAZING_CHECK, 1u) == 0u) {
-            let closed: vec2<f32> = close_grazing(dir, t, prev_d, last_step, t1, eps_rel);
-            if (closed.y > 0.0) {
-                t = closed.x;
-                hit = true;
-                alive = false;
-            }
+        if (alive && GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u) {
+            break;
         }
     }
-    if (alive) {
-        // LaneState::retire_capped.
+    if (!alive) {
+        break;
+    }
+    // A grazing check is due (LaneState::check_grazing), or the ray is at the cap
+    // (retire_capped: the best candidate if it is a hit, else a grazed surface ahead, else a
+    // miss). At the cap with a check due, the check comes first, as on the CPU.
+    let due: bool = GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u;
+    let capped: bool = n >= max_steps;
+    let best_hit: bool = CAP_BEST && best_err * max(best_t, 1e-30) < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel);
+    if (capped) {
         exhausted = true;
-        if (CAP_BEST) {
-            let best_d: f32 = best_err * max(best_t, 1e-30);
-            if (best_d < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel)) {
-                t = best_t;
-                hit = true;
-            } else {
-                let closed: vec2<f32> = close_grazing(dir, t, prev_d, last_step, t1, eps_rel);
-                if (closed.y > 0.0) {
-                    t = closed.x;
-                    hit = true;
-                }
-            }
+        alive = false;
+        if (!CAP_BEST) {
+            break;
         }
+        if (!due && best_hit) {
+            t = best_t;
+            hit = true;
+            break;
+        }
+    }
+    let closed: vec2<f32> = close_grazing(dir, t, prev_d, last_step, t1, eps_rel);
+    if (closed.y > 0.0) {
+        t = closed.x;
+        hit = true;
+        alive = false;
+    } else if (capped && due && best_hit) {
+        t = best_t;
+        hit = true;
+    }
     }
     if (REFINE && hit) {
         // refine_hits: one more sphere step onto the surface.
@@ -214,25 +242,32 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
 // shade::normal: the tetrahedral stencil or central differences.
 fn normal_at(p: vec3<f32>) -> vec3<f32> {
     let h: f32 = c_normal_eps();
+    var g: vec3<f32> = vec3(0.0);
     if (NORMALS_TETRA) {
-        let k0: vec3<f32> = vec3(1.0, -1.0, -1.0);
-        let k1: vec3<f32> = vec3(-1.0, -1.0, 1.0);
-        let k2: vec3<f32> = vec3(-1.0, 1.0, -1.0);
-        let k3: vec3<f32> = vec3(1.0, 1.0, 1.0);
-        let g: vec3<f32> = k0 * sdf(p + k0 * h) + k1 * sdf(p + k1 * h) + k2 * sdf(p + k2 * h) + k3 * sdf(p + k3 * h);
+        // k0 = (1, −1, −1), k1 = (−1, −1, 1), k2 = (−1, 1, −1), k3 = (1, 1, 1).
+        for (var i: u32 = loop_start(); i < 4u; i = i + 1u) {
+            let k: vec3<f32> = vec3(
+                select(-1.0, 1.0, i == 0u || i == 3u),
+                select(-1.0, 1.0, i >= 2u),
+                select(-1.0, 1.0, i == 1u || i == 3u)
+            );
+            g = g + k * sdf(p + k * h);
+        }
         return normalize_or_zero(g);
     }
-    let dx: f32 = sdf(p + vec3(h, 0.0, 0.0)) - sdf(p - vec3(h, 0.0, 0.0));
-    let dy: f32 = sdf(p + vec3(0.0, h, 0.0)) - sdf(p - vec3(0.0, h, 0.0));
-    let dz: f32 = sdf(p + vec3(0.0, 0.0, h)) - sdf(p - vec3(0.0, 0.0, h));
-    return normalize_or_zero(vec3(dx, dy, dz));
+    // Central differences: f(p + h·e) − f(p − h·e) per axis e.
+    for (var j: u32 = loop_start(); j < 6u; j = j + 1u) {
+        let sign: f32 = select(-1.0, 1.0, j % 2u == 0u);
+        g = g + axis_offset(j / 2u, sign) * sdf(p + axis_offset(j / 2u, sign * h));
+    }
+    return normalize_or_zero(g);
 }
 
 // shade::ambient_occlusion: five samples along the normal out to AO_REACH.
 fn occlusion_at(p: vec3<f32>, n: vec3<f32>) -> f32 {
     var occ: f32 = 0.0;
     var sca: f32 = 1.0;
-    for (var i: u32 = 0u; i < 5u; i = i + 1u) {
+    for (var i: u32 = loop_start(); i < 5u; i = i + 1u) {
         let h: f32 = 0.01 + (0.13 - 0.01) * f32(i) / 4.0;
         occ = occ + (h - sdf(p + n * h)) * sca;
         sca = sca * 0.95;
@@ -305,7 +340,7 @@ fn shade_material(m: Mat, p: vec3<f32>, n: vec3<f32>, occlusion: f32) -> vec3<f3
     }
     var colour: vec3<f32> = c_ambient() * ka * occlusion;
     let v: vec3<f32> = normalize_or_zero(-p);
-    for (var i: u32 = 0u; i < N_LIGHTS; i = i + 1u) {
+    for (var i: u32 = loop_start(); i < N_LIGHTS; i = i + 1u) {
         let l: vec3<f32> = normalize_or_zero(light_pos(i) - p);
         let dot_ln: f32 = dot(l, n);
         let r: vec3<f32> = normalize_or_zero(n * (2.0 * dot_ln) - l);
@@ -337,7 +372,7 @@ fn hit_colour(p: vec3<f32>, n: vec3<f32>, t: f32) -> vec3<f32> {
     }
     if (VIEW == 2u) {
         var sum: f32 = 0.0;
-        for (var i: u32 = 0u; i < N_LIGHTS; i = i + 1u) {
+        for (var i: u32 = loop_start(); i < N_LIGHTS; i = i + 1u) {
             let l: vec3<f32> = normalize_or_zero(light_pos(i) - p);
             if (dot(l, n) >= 0.0) {
                 sum = sum + light_visibility(p, n, i, l);

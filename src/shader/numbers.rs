@@ -25,6 +25,10 @@ impl Numbers {
     pub fn inline() -> Self {
         Numbers { values: Vec::new(), inline: true }
     }
+    /// Whether numbers are written into the code.
+    pub fn is_inline(&self) -> bool {
+        self.inline
+    }
     /// The expression for `x`.
     pub fn num(&mut self, x: f64) -> String {
         let x = x.clamp(-HUGE, HUGE) as f32;

@@ -17,8 +17,20 @@ use std::fmt::Write;
 pub(crate) const PRELUDE: &str = include_str!("prelude.wgsl");
 pub(crate) const FRAME: &str = include_str!("frame.wgsl");
 
-/// Parameter-buffer slots the compute entry point reads (the frame's size), ahead of the rest.
-pub(crate) const SIZE_SLOTS: usize = 2;
+/// Parameter-buffer slots ahead of the rest: the frame's width and height, and a zero that loops
+/// start from (see `loop_start` in `frame.wgsl`).
+pub(crate) const SIZE_SLOTS: usize = 3;
+
+/// Where the numbers go, and what `loop_start()` reads: a zero the shader compiler cannot see.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Target {
+    /// The GPU backend: numbers in the buffer, the zero in its slot 2.
+    Buffer,
+    /// Exported WGSL: numbers in place.
+    Wgsl,
+    /// Exported GLSL for Shadertoy: numbers in place, the zero `min(iFrame, 0)`.
+    Glsl,
+}
 
 /// Generated code for a scene and the numbers it reads.
 pub(crate) struct SceneCode {
@@ -32,14 +44,19 @@ pub(crate) struct SceneCode {
 /// them all.
 pub const MAX_SHADER_NODES: usize = 20_000;
 
-/// The code of `scene` seen in `view` (numbers in the buffer, or in place with `inline`).
-pub(crate) fn scene_code(scene: &Scene, view: View, inline: bool) -> Result<SceneCode, String> {
-    let mut numbers = if inline { Numbers::inline() } else { Numbers::buffer() };
-    if !inline {
-        for _ in 0..SIZE_SLOTS {
-            numbers.num(0.0);
+/// The code of `scene` seen in `view`, for `target`.
+pub(crate) fn scene_code(scene: &Scene, view: View, target: Target) -> Result<SceneCode, String> {
+    let mut numbers = if target == Target::Buffer { Numbers::buffer() } else { Numbers::inline() };
+    let zero = match target {
+        Target::Buffer => {
+            for _ in 0..SIZE_SLOTS {
+                numbers.num(0.0);
+            }
+            "u32(P[2])"
         }
-    }
+        Target::Wgsl => "0u",
+        Target::Glsl => "u32(min(iFrame, 0))",
+    };
     let origin = scene.camera.eye;
     let tree = relocate(&simplify(&scene.sdf), -origin);
     if tree.node_count() > MAX_SHADER_NODES {
@@ -53,7 +70,8 @@ pub(crate) fn scene_code(scene: &Scene, view: View, inline: bool) -> Result<Scen
     let materials = tree_code.material_lookup(&tree, &scene.default_material);
     let tree_functions = tree_code.into_code();
     let needs_normals = materials.iter().any(|m| m.needs_normal());
-    let mut code = settings(scene, view, &tree, needs_normals, &mut numbers);
+    let mut code = format!("fn loop_start() -> u32 {{\n    return {zero};\n}}\n\n");
+    code.push_str(&settings(scene, view, &tree, needs_normals, &mut numbers));
     code.push_str(&material_table(&materials, &mut numbers));
     code.push_str(&tree_functions);
     Ok(SceneCode { code, numbers })

@@ -115,15 +115,23 @@ impl<'n> TreeCode<'n> {
                     Blend::Difference => format!("smooth_max({a}(p), -{b}(p), {k}, {inv})"),
                 })
             }
-            Node::Rigid { child, offset, .. }
-                if let Node::Primitive(Primitive::Sphere { r }) = *child.node()
-                    && r >= 0.5 * offset.length() =>
-            {
-                // The CPU's `sphere_at`: a planet under the camera keeps its cancellation in f64.
+            Node::Rigid { child, offset, .. } if let Node::Primitive(Primitive::Sphere { r }) = *child.node() => {
+                // The CPU's `sphere_at`: a sphere is the same under any rotation, and a planet under
+                // the camera keeps its cancellation in f64 (k = |c|² − r²). Which form applies
+                // depends on the numbers, so the GPU's code holds both and a number chooses.
                 let c = self.numbers.vec3(*offset);
                 let rr = self.numbers.num(r);
+                let far = r >= 0.5 * offset.length();
                 let k = self.numbers.num(offset.length_squared() - r * r);
-                ret(format!("sphere_far(p, {c}, {rr}, {k})"))
+                if self.numbers.is_inline() {
+                    return ret(if far {
+                        format!("sphere_far(p, {c}, {rr}, {k})")
+                    } else {
+                        format!("length(p - {c}) - {rr}")
+                    });
+                }
+                let pick = self.numbers.num(if far { 1.0 } else { 0.0 });
+                ret(format!("select(length(p - {c}) - {rr}, sphere_far(p, {c}, {rr}, {k}), {pick} > 0.5)"))
             }
             Node::Rigid { child, rot, offset } => {
                 let f = self.node(child);
@@ -232,7 +240,9 @@ impl<'n> TreeCode<'n> {
 
     fn rigid_map(&mut self, rot: &DMat3, offset: DVec3) -> String {
         let off = self.numbers.vec3(offset);
-        if *rot == DMat3::IDENTITY {
+        // Exported code drops an identity rotation; the GPU's keeps it, so that an animated
+        // rotation passing through zero does not change the code (and recompile the pipeline).
+        if *rot == DMat3::IDENTITY && self.numbers.is_inline() {
             return format!("p - {off}");
         }
         // local = rotᵀ·(p − offset): the dot products with rot's columns.

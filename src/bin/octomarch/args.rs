@@ -33,6 +33,8 @@ pub enum Command {
     Animate(AnimateArgs),
     /// Assemble the frames `animate` wrote into an animated GIF, for sharing.
     Gif(GifArgs),
+    /// Write the scene as a Shadertoy GLSL image shader (--glsl) or a WGSL compute shader (--wgsl).
+    Export(ExportArgs),
     /// List the built-in scenes.
     Scenes,
 }
@@ -70,6 +72,22 @@ pub struct RenderArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("language").required(true).args(["glsl", "wgsl"])))]
+pub struct ExportArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// A Shadertoy image shader (mainImage, iResolution).
+    #[arg(long)]
+    pub glsl: bool,
+    /// A WGSL compute shader for a frame of --size.
+    #[arg(long)]
+    pub wgsl: bool,
+    /// Output file (default: standard output).
+    #[arg(short, long)]
+    pub output: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -118,9 +136,11 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 7, allow_negative_numbers = true)]
     pub frames: usize,
     /// Configurations to time, comma-separated: scalar (one thread), simd1 (SIMD, one thread),
-    /// simd (SIMD, every core), fill (filling the colour buffer, one thread: the floor).
-    #[arg(long, default_value = "scalar,simd1,simd,fill")]
-    pub backends: String,
+    /// simd (SIMD, every core), gpu (the GPU backend, frame read back; skipped with a notice
+    /// where no adapter exists unless named), fill (filling the colour buffer: the floor).
+    /// [default: scalar,simd1,simd,gpu,fill]
+    #[arg(long)]
+    pub backends: Option<String>,
     /// March with octomarch's default settings instead of the scene's own (its distance range
     /// kept), as the accuracy tests do.
     #[arg(long)]

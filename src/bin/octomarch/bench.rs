@@ -16,12 +16,16 @@ fn median(v: &mut [f64]) -> f64 {
     if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
 }
 
+/// What `bench` times unless `--backends` says otherwise.
+const DEFAULT_BACKENDS: &str = "scalar,simd1,simd,gpu,fill";
+
 /// One timed configuration.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Config {
     Scalar,
     Simd1,
     Simd,
+    Gpu,
     Fill,
 }
 
@@ -33,10 +37,11 @@ impl Config {
                 "scalar" => Config::Scalar,
                 "simd1" => Config::Simd1,
                 "simd" => Config::Simd,
+                "gpu" => Config::Gpu,
                 "fill" => Config::Fill,
                 _ => {
                     return Err(Failure::input(format!(
-                        "--backends: expected scalar, simd1, simd or fill (comma-separated), got '{name}'"
+                        "--backends: expected scalar, simd1, simd, gpu or fill (comma-separated), got '{name}'"
                     )));
                 }
             };
@@ -45,7 +50,7 @@ impl Config {
             }
         }
         if out.is_empty() {
-            return Err(Failure::input("--backends: name at least one of scalar, simd1, simd, fill"));
+            return Err(Failure::input("--backends: name at least one of scalar, simd1, simd, gpu, fill"));
         }
         Ok(out)
     }
@@ -53,6 +58,7 @@ impl Config {
         match self {
             Config::Scalar => "scalar",
             Config::Simd1 | Config::Simd => "simd",
+            Config::Gpu => "gpu",
             Config::Fill => "fill",
         }
     }
@@ -77,7 +83,24 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     if a.frames == 0 || a.frames > 10_000 {
         return Err(Failure::input(format!("--frames: expected 1..=10000, got {}", a.frames)));
     }
-    let configs = Config::parse(&a.backends)?;
+    let mut configs = Config::parse(a.backends.as_deref().unwrap_or(DEFAULT_BACKENDS))?;
+    // The GPU: timed when a device exists; asked for by name without one, an error (exit 2);
+    // in the default list, skipped with a notice.
+    let mut gpu = None;
+    if configs.contains(&Config::Gpu) {
+        match octomarch::shared_gpu() {
+            Ok(g) => gpu = Some(g),
+            Err(e) if a.backends.is_some() => return Err(Failure::input(format!("--backends gpu: {e}"))),
+            Err(e) => {
+                eprintln!("bench: GPU skipped: {e}");
+                configs.retain(|&c| c != Config::Gpu);
+            }
+        }
+    }
+    let gpu_opts = RenderOptions::new(w, h).with_backend(octomarch::Backend::Gpu);
+    let mut gpu_dispatch: Vec<f64> = Vec::new();
+    let gpu_error = std::cell::RefCell::new(None);
+    let gpu_adapter = gpu.as_ref().map(|g| g.adapter().to_string());
     let mut scene = load_scene(&a.scene.scene, t)?;
     if a.default_march {
         scene.set_settings(octomarch::Settings::default().with_range_of(&scene.march));
@@ -90,18 +113,35 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     let mut frame = Frame::new(w, h);
     let mut fill_buf = vec![0u8; w as usize * h as usize * 4];
     let background = scene.background.to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8);
-    let threads = |c: Config| if c == Config::Simd { all.current_num_threads() } else { 1 };
-    let mut render = |c: Config, opts: &RenderOptions, frame: &mut Frame| match c {
-        Config::Scalar => one.install(|| scalar.as_ref().map(|p| p.render_into(opts, frame))).unwrap_or(()),
-        Config::Simd1 => one.install(|| simd.render_into(opts, frame)),
-        Config::Simd => all.install(|| simd.render_into(opts, frame)),
-        Config::Fill => {
-            let px = [background[0], background[1], background[2], 255];
-            for dst in fill_buf.chunks_exact_mut(4) {
-                dst.copy_from_slice(&px);
+    // The GPU's threads are the driver's (0 here).
+    let threads = |c: Config| match c {
+        Config::Simd => all.current_num_threads(),
+        Config::Gpu => 0,
+        _ => 1,
+    };
+    let mut render = |c: Config, opts: &RenderOptions, frame: &mut Frame| -> f64 {
+        match c {
+            Config::Scalar => one.install(|| scalar.as_ref().map(|p| p.render_into(opts, frame))).unwrap_or(()),
+            Config::Simd1 => one.install(|| simd.render_into(opts, frame)),
+            Config::Simd => all.install(|| simd.render_into(opts, frame)),
+            Config::Gpu => {
+                // The frame read back is timed; the same frame without the read-back is returned.
+                let times = gpu.as_mut().map(|g| g.render_into(&scene, &gpu_opts, frame));
+                match times {
+                    Some(Ok(t)) => return t.dispatch_ms,
+                    Some(Err(e)) => *gpu_error.borrow_mut() = Some(e),
+                    None => {}
+                }
             }
-            std::hint::black_box(&fill_buf);
+            Config::Fill => {
+                let px = [background[0], background[1], background[2], 255];
+                for dst in fill_buf.chunks_exact_mut(4) {
+                    dst.copy_from_slice(&px);
+                }
+                std::hint::black_box(&fill_buf);
+            }
         }
+        0.0
     };
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); configs.len()];
     // On a VM a vCPU left idle comes back slowly: a multi-threaded frame right after a single-
@@ -132,9 +172,12 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
                 keep_awake.store(threads(c) == 1, Ordering::Relaxed);
                 render(c, &opts, &mut frame);
                 let start = Instant::now();
-                render(c, &opts, &mut frame);
+                let without_readback = render(c, &opts, &mut frame);
                 if round > 0 {
                     times[k].push(start.elapsed().as_secs_f64() * 1e3);
+                    if c == Config::Gpu {
+                        gpu_dispatch.push(without_readback);
+                    }
                 }
             }
             eprint!("\rbench {}: frame {round}/{}", a.scene.scene, a.frames);
@@ -142,6 +185,10 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
         stop.store(true, Ordering::Relaxed);
     });
     eprintln!();
+    if let Some(e) = gpu_error.borrow_mut().take() {
+        return Err(Failure::runtime(format!("bench: the GPU frame failed: {e}")));
+    }
+    let gpu_without_readback = (!gpu_dispatch.is_empty()).then(|| median(&mut gpu_dispatch));
     let mut results = Vec::new();
     let mut medians = vec![0.0; configs.len()];
     let profiled = RenderOptions { phases: true, ..opts };
@@ -157,7 +204,16 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
             threads(c),
             medians[k]
         );
-        if c != Config::Fill {
+        if c == Config::Gpu {
+            r["ms_median_without_readback"] = json!(gpu_without_readback);
+            r["adapter"] = json!(gpu_adapter);
+            eprint!(
+                ", {:.2} ms without read-back; {}",
+                gpu_without_readback.unwrap_or(0.0),
+                gpu_adapter.as_deref().unwrap_or("")
+            );
+        }
+        if c != Config::Fill && c != Config::Gpu {
             let start = Instant::now();
             render(c, &profiled, &mut frame);
             let ms = start.elapsed().as_secs_f64() * 1e3;
@@ -177,7 +233,14 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     let simd_speedup = ratio(ms(Config::Scalar), ms(Config::Simd1));
     let thread_scaling = ratio(ms(Config::Simd1), ms(Config::Simd));
     let vs_fill = ratio(ms(Config::Simd), ms(Config::Fill));
-    for (name, v) in [("simd_speedup", simd_speedup), ("thread_scaling", thread_scaling), ("frame_vs_fill", vs_fill)] {
+    // Above 1: the GPU frame (read back) is that many times faster than the SIMD frame.
+    let gpu_vs_simd = ratio(ms(Config::Simd), ms(Config::Gpu));
+    for (name, v) in [
+        ("simd_speedup", simd_speedup),
+        ("thread_scaling", thread_scaling),
+        ("frame_vs_fill", vs_fill),
+        ("gpu_vs_simd", gpu_vs_simd),
+    ] {
         if let Some(v) = v {
             eprint!("  {name} {v:.2}x");
         }
@@ -188,6 +251,8 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
             "scene": a.scene.scene, "default_march": a.default_march, "width": w, "height": h, "time": t, "frames": a.frames,
             "results": results, "simd_speedup": simd_speedup, "thread_scaling": thread_scaling,
             "frame_vs_fill": vs_fill, "simd": octomarch::simd_level(),
+            "gpu_ms": ms(Config::Gpu), "gpu_ms_without_readback": gpu_without_readback,
+            "gpu_vs_simd": gpu_vs_simd, "gpu_adapter": gpu_adapter,
             "steps_per_ray": frame.stats.steps_per_ray(), "variants_compiled": simd.variants_compiled(),
         });
         println!("{v}");

@@ -4,6 +4,7 @@
 mod animate;
 mod args;
 mod bench;
+mod export_cmd;
 mod progress;
 mod quality_cmd;
 mod render_cmd;
@@ -73,6 +74,7 @@ fn main() -> ExitCode {
         Some(Command::Animate(a)) => animate::run(a),
         Some(Command::Gif(a)) => animate::gif(a),
         Some(Command::Check(a)) => quality_cmd::check(a),
+        Some(Command::Export(a)) => export_cmd::run(a),
         Some(Command::Scenes) => {
             for (name, about, _) in octomarch::BUILTIN_SCENES {
                 println!("{name:24} {about}");

@@ -57,6 +57,27 @@ pub fn write_png(frame: &Frame, path: &str) -> Result<(), Failure> {
     })
 }
 
+/// Writes text through a temporary file and a rename, as [`write_png`] does.
+pub fn write_text(text: &str, path: &str) -> Result<(), Failure> {
+    let target = Path::new(path);
+    if path.is_empty() || target.is_dir() {
+        return Err(Failure::input(format!("-o: '{path}' is not a file path")));
+    }
+    if target.exists() && !target.is_file() {
+        return std::fs::write(target, text).map_err(|e| Failure::runtime(format!("cannot write {path}: {e}")));
+    }
+    let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(Failure::input(format!("-o: directory '{}' does not exist", dir.display())));
+    }
+    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, target)).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Failure::runtime(format!("cannot write {path}: {e}"))
+    })
+}
+
 pub fn run(a: RenderArgs) -> Result<(), Failure> {
     let (w, h) = parse_size(&a.scene.size)?;
     let t = check_time(a.scene.time)?;
