@@ -68,7 +68,18 @@ fn bench_json_reports_backends_and_ratios() {
     }
     let results = v["results"].as_array().unwrap();
     let names: Vec<&str> = results.iter().map(|r| r["backend"].as_str().unwrap()).collect();
-    assert_eq!(names, ["scalar", "simd", "simd", "fill"]);
+    // The GPU row is there when an adapter is (CI installs lavapipe), skipped with a notice if not.
+    let cpu: Vec<&str> = names.iter().copied().filter(|&n| n != "gpu").collect();
+    assert_eq!(cpu, ["scalar", "simd", "simd", "fill"]);
+    if let Some(g) = results.iter().find(|r| r["backend"] == "gpu") {
+        for f in ["ms_median", "ms_median_without_readback", "adapter"] {
+            assert!(g.get(f).is_some_and(|v| !v.is_null()), "the GPU row lacks {f}: {g}");
+        }
+        assert!(v["gpu_vs_simd"].as_f64().is_some_and(|r| r > 0.0), "{v}");
+        assert!(v["gpu_adapter"].is_string(), "{v}");
+    } else {
+        assert!(String::from_utf8_lossy(&out.stderr).contains("GPU skipped"), "the skip is said");
+    }
     for r in results {
         for f in ["backend", "threads", "ms_median", "ms_min", "ms_max"] {
             assert!(r.get(f).is_some(), "bench result lacks {f}");
@@ -97,7 +108,7 @@ fn render_backend_reference_draws_the_ground_truth() {
     assert!(!a.is_empty() && !b.is_empty());
     let bad = octomarch(&["render", "part4", "--backend", "exact"], &d);
     assert_eq!(bad.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("scalar, simd or reference"));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("scalar, simd, gpu or reference"));
 }
 
 #[test]
@@ -108,10 +119,76 @@ fn bench_takes_a_list_of_backends() {
     let v = json(&out);
     assert_eq!(v["results"].as_array().unwrap().len(), 1);
     assert!(v["simd_speedup"].is_null(), "no scalar run, no ratio: {v}");
-    let bad = octomarch(&["bench", "part1", "--backends", "gpu"], &d);
+    let bad = octomarch(&["bench", "part1", "--backends", "gpu,cuda"], &d);
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("--backends") && err.lines().count() == 1, "{err}");
+}
+
+/// The Vulkan loader with no driver to load: what a machine without a GPU driver looks like.
+fn without_gpu(args: &[&str], dir: &std::path::Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_octomarch"))
+        .args(args)
+        .current_dir(dir)
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .output()
+        .expect("binary runs")
+}
+
+#[test]
+fn gpu_without_an_adapter_is_one_line_and_exit_2() {
+    let d = tempdir("no_gpu");
+    for args in [
+        &["render", "part4", "--size", "32x18", "--backend", "gpu", "-o", "gpu.png"][..],
+        &["bench", "part4", "--size", "32x18", "--frames", "1", "--backends", "simd,gpu"][..],
+    ] {
+        let out = without_gpu(args, &d);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        let last = err.lines().last().unwrap_or("");
+        assert!(last.contains("no GPU adapter") && last.contains("mesa-vulkan-drivers"), "{args:?}: {err}");
+    }
+    assert!(!d.join("gpu.png").exists(), "nothing written");
+    // Unasked, the GPU row is skipped with a notice and the rest is timed.
+    let out = without_gpu(&["bench", "part4", "--size", "32x18", "--frames", "1", "--json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("GPU skipped"));
+    assert!(json(&out)["gpu_ms"].is_null());
+}
+
+#[test]
+fn render_backend_gpu_draws_the_scene_where_an_adapter_exists() {
+    let d = tempdir("gpu");
+    let out = octomarch(&["render", "part4", "--size", "64x36", "--backend", "gpu", "-o", "gpu.png", "--json"], &d);
+    if out.status.code() == Some(2) {
+        eprintln!("skipped: {}", String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or(""));
+        return;
+    }
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    assert_eq!(v["backend"], "gpu");
+    assert!(v["hits"].as_u64().is_some_and(|h| h > 100), "{v}");
+    assert!(std::fs::metadata(d.join("gpu.png")).is_ok_and(|m| m.len() > 0));
+}
+
+#[test]
+fn export_writes_shadertoy_glsl_and_wgsl() {
+    let d = tempdir("export");
+    let out = octomarch(&["export", "part5", "--glsl", "--time", "1.5", "-o", "part5.glsl"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let glsl = std::fs::read_to_string(d.join("part5.glsl")).unwrap();
+    assert!(glsl.contains("void mainImage(out vec4 fragColor, in vec2 fragCoord)"));
+    assert!(glsl.contains("baked at t = 1.5"), "an animated scene says its numbers are baked: {glsl:.300}");
+    let out = octomarch(&["export", "part4", "--wgsl", "--size", "64x36"], &d);
+    assert!(out.status.success());
+    let wgsl = String::from_utf8_lossy(&out.stdout);
+    assert!(wgsl.contains("@compute @workgroup_size(8, 8)") && wgsl.contains("vec2(64u, 36u)"));
+    for bad in [&["export", "part4"][..], &["export", "part4", "--glsl", "--wgsl"], &["export", "nope", "--glsl"]] {
+        let out = octomarch(bad, &d);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1, "{bad:?}");
+    }
 }
 
 #[test]

@@ -52,9 +52,9 @@ fn gpu_evaluator_matches_f64_oracle() {
         for (p, &g) in pts.iter().zip(&got) {
             // The point as the GPU saw it (rounded to f32), so only the formulas' rounding counts.
             let r = oracle(&V3::splat(p.as_vec3().as_dvec3()));
-            // f32 carries ~7 digits; the warps' sin and cos are the driver's (as the SIMD path's
-            // are wide's), hence their wider tolerance, as in the CPU evaluator suite.
-            let tol = 2e-5 * (1.0 + r.abs()) * if matches!(name, "twist" | "bend") { 10.0 } else { 1.0 };
+            // f32 carries ~7 digits: a few roundings of each formula. (WGSL lets a driver's sin
+            // and cos be far less precise than lavapipe's; the warps would need more there.)
+            let tol = 2e-6 * (1.0 + r.abs());
             let err = (r - g as f64).abs();
             assert!(err <= tol, "{name} at {p:?}: GPU {g}, f64 oracle {r} (tolerance {tol:e})");
             worst = worst.max(err / (1.0 + r.abs()));
@@ -162,9 +162,11 @@ fn exported_glsl_renders_the_same_picture() {
 #[test]
 fn exported_wgsl_is_valid() {
     let Some(gpu) = gpu() else { return };
-    drop(gpu);
-    let scene = load_scene("part6", 3.44).expect("built-in scene loads");
-    let wgsl = octomarch::export_wgsl(&scene, 64, 36, "test export").expect("exports");
-    assert!(wgsl.starts_with("// test export"), "the note heads the file");
-    assert!(!wgsl.contains("P["), "numbers are written in place");
+    for name in ["part6", "showcase"] {
+        let scene = load_scene(name, 3.44).expect("built-in scene loads");
+        let wgsl = octomarch::export_wgsl(&scene, 64, 36, "test export").expect("exports");
+        assert!(wgsl.starts_with("// test export"), "the note heads the file");
+        assert!(!wgsl.contains("P["), "numbers are written in place");
+        gpu.check_wgsl(&wgsl).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
 }

@@ -210,7 +210,8 @@ impl Gpu {
             self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
         };
         let storage = wgpu::BufferUsages::STORAGE;
-        let params = init("params", bytemuck::cast_slice(&shader.params), storage);
+        self.check_params(&shader.params)?;
+        let params = init("params", bytemuck::cast_slice(&shader.params), wgpu::BufferUsages::UNIFORM);
         let input = init("points", bytemuck::cast_slice(points), storage);
         let bytes = points.len() as u64 * 4;
         let output = self.device.create_buffer(&wgpu::BufferDescriptor {
@@ -249,6 +250,19 @@ impl Gpu {
         self.wait()?;
         let view = slice.get_mapped_range().map_err(|e| GpuError(format!("reading distances back: {e}")))?;
         Ok(bytemuck::cast_slice(&view).to_vec())
+    }
+
+    /// Whether the driver takes a WGSL module (an exported shader, say).
+    pub fn check_wgsl(&self, source: &str) -> Result<(), GpuError> {
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let _module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("checked WGSL"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        match pollster::block_on(scope.pop()) {
+            Some(e) => Err(GpuError(format!("the WGSL was refused: {}", error_chain(&e)))),
+            None => Ok(()),
+        }
     }
 
     /// Renders a Shadertoy image shader (`mainImage`, `iResolution`, `iTime`) at `width` ×
@@ -394,7 +408,21 @@ impl Gpu {
         Ok(true)
     }
 
+    /// Whether the numbers fit the device's uniform buffers (64 KiB, 16 384 numbers, at least).
+    fn check_params(&self, params: &[f32]) -> Result<(), GpuError> {
+        let limit = self.device.limits().max_uniform_buffer_binding_size as usize;
+        if params.len() * 4 > limit {
+            return Err(GpuError(format!(
+                "the scene has {} numbers; this GPU's uniform buffers hold {}",
+                params.len(),
+                limit / 4
+            )));
+        }
+        Ok(())
+    }
+
     fn ensure_buffers(&mut self, pixels: u64, params: &[f32]) -> Result<(), GpuError> {
+        self.check_params(params)?;
         let limit = self.device.limits().max_storage_buffer_binding_size as u64;
         if pixels * 4 > limit {
             return Err(GpuError(format!(
@@ -431,7 +459,7 @@ impl Gpu {
             let buffer = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("params"),
                 contents: bytemuck::cast_slice(params),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             });
             b.params = Some((params.len(), buffer));
         }

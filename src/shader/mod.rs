@@ -22,7 +22,8 @@ const ENTRY: &str = include_str!("entry.wgsl");
 pub struct ComputeShader {
     /// The WGSL source.
     pub source: String,
-    /// The parameter buffer `P`; its first two slots are the frame's width and height.
+    /// The parameter buffer `P` (a uniform array of `vec4`s); a frame's first slots are its width,
+    /// its height and a zero.
     pub params: Vec<f32>,
 }
 
@@ -43,8 +44,10 @@ pub fn compute_shader(scene: &Scene, view: View, width: u32, height: u32) -> Res
     let generated = scene_code(scene, view, Target::Buffer).map_err(ShaderError)?;
     let mut params = generated.numbers.values;
     params[..SIZE_SLOTS].copy_from_slice(&[width as f32, height as f32, 0.0]);
+    params.resize(params.len().div_ceil(4) * 4, 0.0);
     let source = format!(
-        "@group(0) @binding(0) var<storage, read> P: array<f32>;\n\nfn frame_size() -> vec2<u32> {{\n    return vec2(u32(P[0]), u32(P[1]));\n}}\n\n{PRELUDE}\n{}\n{FRAME}\n{ENTRY}",
+        "@group(0) @binding(0) var<uniform> P: array<vec4<f32>, {}>;\n\nfn frame_size() -> vec2<u32> {{\n    return vec2(u32(P[0].x), u32(P[0].y));\n}}\n\n{PRELUDE}\n{}\n{FRAME}\n{ENTRY}",
+        params.len() / 4,
         generated.code
     );
     Ok(ComputeShader { source, params })
@@ -58,11 +61,13 @@ pub fn eval_shader(tree: &Sdf) -> Result<ComputeShader, ShaderError> {
     let mut code = tree::TreeCode::new(&mut numbers);
     code.distance(tree);
     let functions = code.into_code();
-    let source =
-        format!("@group(0) @binding(0) var<storage, read> P: array<f32>;\n\n{PRELUDE}\n{functions}\n{EVAL_ENTRY}");
-    // An empty storage buffer cannot be bound.
+    // An empty buffer cannot be bound: at least one vec4.
     let mut params = numbers.values;
-    params.push(0.0);
+    params.resize(params.len().div_ceil(4).max(1) * 4, 0.0);
+    let source = format!(
+        "@group(0) @binding(0) var<uniform> P: array<vec4<f32>, {}>;\n\n{PRELUDE}\n{functions}\n{EVAL_ENTRY}",
+        params.len() / 4
+    );
     Ok(ComputeShader { source, params })
 }
 

@@ -36,7 +36,7 @@ impl Numbers {
             return literal(x);
         }
         self.values.push(x);
-        format!("P[{}]", self.values.len() - 1)
+        slot(self.values.len() - 1)
     }
     /// The expression for a `vec3`.
     pub fn vec3(&mut self, v: DVec3) -> String {
@@ -46,6 +46,14 @@ impl Numbers {
     pub fn vec2(&mut self, v: (f64, f64)) -> String {
         format!("vec2({}, {})", self.num(v.0), self.num(v.1))
     }
+}
+
+/// Slot `i` of the parameter buffer, a uniform array of `vec4`s (uniform arrays have a 16-byte
+/// stride). Uniform memory is what the tree's numbers are: read-only and the same for every pixel,
+/// which compilers keep in scalar registers or reload freely; from a storage buffer, lavapipe
+/// compiled the showcase's shader in 29 s.
+pub(crate) fn slot(i: usize) -> String {
+    format!("P[{}].{}", i / 4, ["x", "y", "z", "w"][i % 4])
 }
 
 /// An `f32` as a literal both WGSL and GLSL read as a float, with every digit it needs.
@@ -70,8 +78,8 @@ mod tests {
     #[test]
     fn buffer_numbers_are_indexed_in_order() {
         let mut n = Numbers::buffer();
-        assert_eq!(n.num(2.0), "P[0]");
-        assert_eq!(n.vec2((3.0, f64::INFINITY)), "vec2(P[1], P[2])");
+        assert_eq!(n.num(2.0), "P[0].x");
+        assert_eq!(n.vec2((3.0, f64::INFINITY)), "vec2(P[0].y, P[0].z)");
         assert_eq!(n.values, vec![2.0, 3.0, 1e30]);
         let mut i = Numbers::inline();
         assert_eq!(i.vec3(DVec3::new(1.0, -0.5, 2.0)), "vec3(1.0, -0.5, 2.0)");

@@ -52,7 +52,7 @@ pub(crate) fn scene_code(scene: &Scene, view: View, target: Target) -> Result<Sc
             for _ in 0..SIZE_SLOTS {
                 numbers.num(0.0);
             }
-            "u32(P[2])"
+            "u32(P[0].z)"
         }
         Target::Wgsl => "0u",
         Target::Glsl => "u32(min(iFrame, 0))",
