@@ -423,11 +423,11 @@ impl Gpu {
 
     fn ensure_buffers(&mut self, pixels: u64, params: &[f32]) -> Result<(), GpuError> {
         self.check_params(params)?;
-        let limit = self.device.limits().max_storage_buffer_binding_size as u64;
+        let limit = self.device.limits().max_storage_buffer_binding_size;
         if pixels * 4 > limit {
             return Err(GpuError(format!(
                 "a frame of {pixels} pixels needs {} MiB buffers; this GPU binds at most {} MiB",
-                pixels * 4 >> 20,
+                (pixels * 4) >> 20,
                 limit >> 20
             )));
         }

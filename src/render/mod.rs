@@ -11,6 +11,7 @@ mod tiling;
 
 pub use frame::{Frame, Outputs, Phase, Stats, View};
 pub use prepared::Prepared;
+#[cfg(feature = "gpu")]
 pub(crate) use prepared::{depth_range, grey_by_depth};
 
 use crate::lanes::SimdLanes;
