@@ -119,6 +119,27 @@
 //! # Ok(()) }
 //! ```
 //!
+//! ## 6. Shaders
+//!
+//! The same simplified tree becomes WGSL: [`compute_shader`] gives the GPU backend's compute
+//! shader, whose source holds the tree's structure and whose parameter buffer holds its numbers
+//! (so a scene that moves but keeps its shape keeps its pipeline); with the `gpu` feature,
+//! [`Backend::Gpu`] and [`Gpu`] run it through wgpu. [`export_glsl`] writes a Shadertoy image
+//! shader and [`export_wgsl`] a standalone compute shader, numbers in place.
+//!
+//! ```
+//! use octomarch::{Scene, View, compute_shader, export_glsl, sphere};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let small = Scene::new(sphere(1.0)?);
+//! let large = Scene::new(sphere(2.0)?);
+//! let (a, b) = (compute_shader(&small, View::Color, 64, 36)?, compute_shader(&large, View::Color, 64, 36)?);
+//! assert_eq!(a.source, b.source, "one structure, one pipeline");
+//! assert_ne!(a.params, b.params, "the numbers differ");
+//! assert!(export_glsl(&small, "a sphere")?.contains("void mainImage("));
+//! # Ok(()) }
+//! ```
+//!
 //! ## Features
 //!
 //! The core needs no optional feature; `script` (the Rhai scene language and the built-in

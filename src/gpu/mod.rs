@@ -27,7 +27,8 @@ impl std::error::Error for GpuError {}
 /// How long a GPU frame took.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GpuTimes {
-    /// Upload, dispatch and wait, without reading the pixels back (milliseconds).
+    /// Upload, dispatch and wait, with the pixels copied into the read-back buffer on the device
+    /// but not mapped or copied out (milliseconds).
     pub dispatch_ms: f64,
     /// The same with the read-back into the frame (milliseconds).
     pub total_ms: f64,
@@ -56,6 +57,9 @@ struct Buffers {
 
 /// A triangle covering the viewport, for image shaders.
 const FULL_SCREEN: &str = "@vertex\nfn main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {\n    let x = f32(i & 1u) * 4.0 - 1.0;\n    let y = f32(i >> 1u) * 4.0 - 1.0;\n    return vec4<f32>(x, y, 0.0, 1.0);\n}\n";
+
+/// Pipelines kept before the cache starts afresh.
+const MAX_PIPELINES: usize = 64;
 
 /// Pixels in a compute workgroup's side (`entry.wgsl`'s `@workgroup_size(8, 8)`).
 const GROUP: u32 = 8;
@@ -132,24 +136,11 @@ impl Gpu {
         let Some(b) = self.buffers.as_ref() else { unreachable!("ensure_buffers made them") };
         let Some((_, params)) = b.params.as_ref() else { unreachable!("ensure_buffers made them") };
         self.queue.write_buffer(params, 0, bytemuck::cast_slice(&shader.params));
-        let entries = [
-            wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: b.colour.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: b.depth.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 3, resource: b.steps.as_entire_binding() },
-        ];
-        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &entries,
-        });
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &group, &[]);
-            pass.dispatch_workgroups(w.div_ceil(GROUP), h.div_ceil(GROUP), 1);
-        }
+        let mut enc = self.encode_dispatch(
+            pipeline,
+            &[params, &b.colour, &b.depth, &b.steps],
+            (w.div_ceil(GROUP), h.div_ceil(GROUP)),
+        );
         let Some(frame) = frame else {
             self.queue.submit([enc.finish()]);
             self.wait()?;
@@ -226,23 +217,8 @@ impl Gpu {
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let entries = [
-            wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: input.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: output.as_entire_binding() },
-        ];
-        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &entries,
-        });
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &group, &[]);
-            pass.dispatch_workgroups((points.len() as u32).div_ceil(64), 1, 1);
-        }
+        let mut enc =
+            self.encode_dispatch(pipeline, &[&params, &input, &output], ((points.len() as u32).div_ceil(64), 1));
         enc.copy_buffer_to_buffer(&output, 0, &readback, 0, bytes);
         self.queue.submit([enc.finish()]);
         let slice = readback.slice(..);
@@ -375,6 +351,34 @@ impl Gpu {
         Ok(view.chunks(row as usize).flat_map(|r| &r[..width as usize * 4]).copied().collect())
     }
 
+    /// A command encoder holding one compute pass of `pipeline` over `groups` workgroups, its
+    /// group 0 bound to `buffers` in binding order.
+    fn encode_dispatch(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        buffers: &[&wgpu::Buffer],
+        groups: (u32, u32),
+    ) -> wgpu::CommandEncoder {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+            .collect();
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &entries,
+        });
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups(groups.0, groups.1, 1);
+        }
+        enc
+    }
+
     fn wait(&self) -> Result<(), GpuError> {
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
@@ -387,6 +391,10 @@ impl Gpu {
     fn ensure_pipeline(&mut self, shader: &ComputeShader) -> Result<bool, GpuError> {
         if self.pipelines.contains_key(&shader.source) {
             return Ok(false);
+        }
+        // A window whose script is edited keeps making new structures: keep the cache bounded.
+        if self.pipelines.len() >= MAX_PIPELINES {
+            self.pipelines.clear();
         }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {

@@ -2,7 +2,7 @@
 
 use crate::Failure;
 use crate::args::{ExportArgs, check_time, parse_size};
-use crate::render_cmd::write_text;
+use crate::render_cmd::write_file;
 
 pub fn run(a: ExportArgs) -> Result<(), Failure> {
     let t = check_time(a.scene.time)?;
@@ -36,7 +36,7 @@ pub fn run(a: ExportArgs) -> Result<(), Failure> {
             Ok(())
         }
         Some(path) => {
-            write_text(&text, path)?;
+            write_file(text.as_bytes(), path)?;
             eprintln!("exported {} as {} -> {path}", a.scene.scene, if a.glsl { "GLSL" } else { "WGSL" });
             Ok(())
         }

@@ -18,13 +18,9 @@ pub fn parse_backend(s: &str) -> Result<Backend, Failure> {
     }
 }
 
-/// Writes a PNG through a temporary file and a rename, so a failure never clobbers what was there.
-/// An existing target that is not a regular file (a pipe, `/dev/stdout`) is written in place.
+/// Writes a PNG (see [`write_file`]).
 pub fn write_png(frame: &Frame, path: &str) -> Result<(), Failure> {
     let target = Path::new(path);
-    if path.is_empty() || target.is_dir() {
-        return Err(Failure::input(format!("-o: '{path}' is not a file path")));
-    }
     // PNG bytes under another format's name would mislead every viewer that trusts the name.
     if let Some(ext) = target.extension().map(|e| e.to_string_lossy().to_lowercase())
         && ext != "png"
@@ -34,11 +30,22 @@ pub fn write_png(frame: &Frame, path: &str) -> Result<(), Failure> {
             "-o: octomarch writes PNG images; '{path}' names a .{ext} file (use .png)"
         )));
     }
+    let mut bytes = Vec::new();
+    frame
+        .write_png(&mut std::io::Cursor::new(&mut bytes))
+        .map_err(|e| Failure::runtime(format!("cannot encode PNG: {e}")))?;
+    write_file(&bytes, path)
+}
+
+/// Writes `bytes` through a temporary file beside the target and a rename, so a failure never
+/// clobbers what was there. An existing target that is not a regular file (a pipe,
+/// `/dev/stdout`) is written in place.
+pub fn write_file(bytes: &[u8], path: &str) -> Result<(), Failure> {
+    let target = Path::new(path);
+    if path.is_empty() || target.is_dir() {
+        return Err(Failure::input(format!("-o: '{path}' is not a file path")));
+    }
     if target.exists() && !target.is_file() {
-        let mut bytes = Vec::new();
-        frame
-            .write_png(&mut std::io::Cursor::new(&mut bytes))
-            .map_err(|e| Failure::runtime(format!("cannot encode PNG: {e}")))?;
         return std::fs::write(target, bytes).map_err(|e| Failure::runtime(format!("cannot write {path}: {e}")));
     }
     let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
@@ -47,32 +54,7 @@ pub fn write_png(frame: &Frame, path: &str) -> Result<(), Failure> {
     }
     let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    frame.save_png(&tmp).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Failure::runtime(format!("cannot write {}: {e}", tmp.display()))
-    })?;
-    std::fs::rename(&tmp, target).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Failure::runtime(format!("cannot write {path}: {e}"))
-    })
-}
-
-/// Writes text through a temporary file and a rename, as [`write_png`] does.
-pub fn write_text(text: &str, path: &str) -> Result<(), Failure> {
-    let target = Path::new(path);
-    if path.is_empty() || target.is_dir() {
-        return Err(Failure::input(format!("-o: '{path}' is not a file path")));
-    }
-    if target.exists() && !target.is_file() {
-        return std::fs::write(target, text).map_err(|e| Failure::runtime(format!("cannot write {path}: {e}")));
-    }
-    let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        return Err(Failure::input(format!("-o: directory '{}' does not exist", dir.display())));
-    }
-    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, target)).map_err(|e| {
+    std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, target)).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Failure::runtime(format!("cannot write {path}: {e}"))
     })
