@@ -106,6 +106,31 @@ fn headless_window_frame_equals_render() {
 }
 
 #[test]
+fn headless_window_on_the_gpu_backend_equals_render() {
+    let Some(disp) = display("gpu") else { return };
+    let d = tempdir("gpu");
+    let args = ["part6", "--size", "320x180", "--time", "3.44"];
+    let r = bin().arg("render").args(args).args(["--backend", "gpu", "-o", "r.png"]).current_dir(&d).output().unwrap();
+    if r.status.code() == Some(2) {
+        eprintln!("skipped: {}", String::from_utf8_lossy(&r.stderr).lines().last().unwrap_or(""));
+        return;
+    }
+    let out = bin()
+        .arg("window")
+        .args(args)
+        .args(["--backend", "gpu", "--pause", "--frames", "3", "--screenshot", "s.png"])
+        .env("DISPLAY", &disp.name)
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "window failed: {}", String::from_utf8_lossy(&out.stderr));
+    let (a, b) = (image::open(d.join("s.png")).unwrap().to_rgba8(), image::open(d.join("r.png")).unwrap().to_rgba8());
+    assert_eq!(a.dimensions(), b.dimensions());
+    let db = common::psnr(a.as_raw(), b.as_raw());
+    assert!(db >= 40.0, "the window's GPU frame vs render --backend gpu: PSNR {db:.1} dB");
+}
+
+#[test]
 fn window_without_display_exits_2() {
     let out = bin().args(["window", "part1", "--frames", "1"]).env("DISPLAY", "").output().unwrap();
     assert_eq!(out.status.code(), Some(2));

@@ -38,6 +38,8 @@ pub struct WindowConfig {
     pub max_fps: Option<f64>,
     /// Start with the on-screen overlay shown (Tab toggles it).
     pub overlay: bool,
+    /// The backend it starts with (keys 1–4 switch).
+    pub backend: Backend,
 }
 
 /// What a window session did.
@@ -69,6 +71,8 @@ pub enum WindowError {
     Script(ScriptError),
     /// Writing the screenshot failed.
     Io(String),
+    /// The backend asked for at start cannot render here (no GPU adapter).
+    Backend(String),
 }
 
 impl std::fmt::Display for WindowError {
@@ -79,6 +83,7 @@ impl std::fmt::Display for WindowError {
             }
             WindowError::Script(e) => write!(f, "{e}"),
             WindowError::Io(e) => write!(f, "{e}"),
+            WindowError::Backend(e) => write!(f, "--backend gpu: {e}"),
         }
     }
 }
@@ -216,6 +221,9 @@ fn run_loop(
     done: &std::sync::mpsc::Receiver<(RenderState, f64)>,
 ) -> Result<WindowReport, WindowError> {
     let gone = || WindowError::Io("the render thread stopped".to_string());
+    if cfg.backend == Backend::Gpu {
+        gpu_available().map_err(WindowError::Backend)?;
+    }
     let mut source = Source::open(&cfg.scene)?;
     let mut scene = source.script.eval(cfg.time)?;
     show_warnings(&scene, &cfg.scene);
@@ -224,7 +232,7 @@ fn run_loop(
     let opts = WindowOptions { resize: true, ..WindowOptions::default() };
     let mut window = Window::new("octomarch", ww, wh, opts).map_err(|e| WindowError::NoDisplay(e.to_string()))?;
     let mut v = Viewer {
-        backend: Backend::Simd,
+        backend: cfg.backend,
         view: 0,
         scale: 1.0,
         overlay: cfg.overlay,

@@ -225,6 +225,9 @@ pub struct WindowArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// The backend to start with: scalar, simd, gpu or reference (keys 1–4 switch).
+    #[arg(long, default_value = "simd")]
+    pub backend: String,
 }
 
 /// Parses `WIDTHxHEIGHT` within the renderer's limits.

@@ -30,6 +30,7 @@ pub fn run(a: WindowArgs) -> Result<(), Failure> {
         screenshot: a.screenshot.map(Into::into),
         max_fps: positive("max-fps", a.max_fps)?,
         overlay: a.overlay,
+        backend: crate::render_cmd::parse_backend(&a.backend)?,
     };
     let report = run_window(&cfg).map_err(|e| match e {
         WindowError::Io(m) => Failure::runtime(m),
@@ -63,5 +64,6 @@ pub fn open_default() -> Result<(), Failure> {
         screenshot: None,
         overlay: false,
         json: false,
+        backend: "simd".into(),
     })
 }
