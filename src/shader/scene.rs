@@ -26,7 +26,7 @@ pub(crate) const SIZE_SLOTS: usize = 3;
 pub(crate) enum Target {
     /// The GPU backend: numbers in the buffer, the zero in its slot 2.
     Buffer,
-    /// Exported WGSL: numbers in place.
+    /// Exported WGSL: numbers in place (and the zero a literal: its loops may be unrolled).
     Wgsl,
     /// Exported GLSL for Shadertoy: numbers in place, the zero `min(iFrame, 0)`.
     Glsl,
