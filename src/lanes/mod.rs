@@ -307,7 +307,8 @@ macro_rules! wide_real {
             }
             #[inline]
             fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
-                $t::new(std::array::from_fn(|i| f(i) as f32))
+                // `From`, not `new`: wide 1.8 deprecates `new` (renamed `from_array`, which 1.7 lacks).
+                $t::from(std::array::from_fn(|i| f(i) as f32))
             }
             #[inline]
             fn to_f32_lanes(self) -> [f32; MAX_LANES] {
@@ -319,7 +320,7 @@ macro_rules! wide_real {
             fn read_lanes(src: &[f32]) -> Self {
                 let mut a = [0.0; $n];
                 a.copy_from_slice(&src[..$n]);
-                $t::new(a)
+                $t::from(a)
             }
             #[inline]
             fn write_lanes(self, out: &mut [f32]) {
