@@ -126,7 +126,7 @@ fn an_animated_scene_keeps_its_pipeline() {
     let opts = RenderOptions::new(64, 36).with_backend(Backend::Gpu);
     let mut frame = octomarch::Frame::default();
     let first = load_scene("part6", 0.5).expect("built-in scene loads");
-    let compiled = gpu.render_into(&first, &opts, &mut frame).expect("GPU frame").compiled;
+    gpu.render_into(&first, &opts, &mut frame).expect("GPU frame");
     let before = gpu.pipelines_compiled();
     let pictures: Vec<Vec<u8>> = [1.0, 2.0, 3.0]
         .iter()
@@ -139,7 +139,6 @@ fn an_animated_scene_keeps_its_pipeline() {
         .collect();
     assert_eq!(gpu.pipelines_compiled(), before);
     assert!(pictures[0] != pictures[1] && pictures[1] != pictures[2], "the numbers moved the picture");
-    let _ = compiled;
 }
 
 #[test]

@@ -121,113 +121,113 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     // Stepping stops for a grazing check or the cap, both handled below, so the tree's code
     // appears once for them (see `loop_start`).
     while (alive) {
-    while (alive && n < max_steps) {
-        n = n + 1u;
-        let d: f32 = sdf(dir * t);
-        steps = steps + 1.0;
-        var ok: bool = true;
-        if (OVER_RELAX) {
-            if (abs(d) + abs(prev_d) < prev_step) {
-                // Overshot: back to the last point known safe, without over-relaxation.
-                t = t - prev_step + prev_d;
-                w = 1.0;
-                prev_step = 0.0;
-                ok = false;
+        while (alive && n < max_steps) {
+            n = n + 1u;
+            let d: f32 = sdf(dir * t);
+            steps = steps + 1.0;
+            var ok: bool = true;
+            if (OVER_RELAX) {
+                if (abs(d) + abs(prev_d) < prev_step) {
+                    // Overshot: back to the last point known safe, without over-relaxation.
+                    t = t - prev_step + prev_d;
+                    w = 1.0;
+                    prev_step = 0.0;
+                    ok = false;
+                }
+            }
+            if (CAP_BEST && ok) {
+                let err: f32 = d / max(t, 1e-30);
+                if (err < best_err) {
+                    best_err = err;
+                    best_t = t;
+                }
+            }
+            let eps: f32 = epsilon_at(t, eps_rel);
+            var h: bool = false;
+            var advance: f32 = w * d;
+            var aside: bool = false;
+            if (REFINE) {
+                var close: bool = ok && d < eps * CONVERGED;
+                if (SLOPE_CHECK && close && d > 0.0) {
+                    close = slope_at(dir * t, d, eps * SLOPE_STEP) >= MIN_SLOPE;
+                }
+                let probed: bool = ok && probing;
+                let looked: bool = ok && looking;
+                let look_hit: bool = looked && close;
+                let look_miss: bool = looked && !close;
+                let crossed: bool = probed && (d <= 0.0 || close);
+                let span: f32 = t - probe_from;
+                let gap: bool = probed && !crossed && probe_d + d < span;
+                let to_gap: f32 = (probe_d - d - span) * 0.5;
+                let plain: bool = ok && !looked && !crossed && !gap;
+                let converged: bool = plain && close;
+                h = look_hit || crossed || converged;
+                if (crossed) {
+                    t = probe_from;
+                }
+                let probe: bool = plain && !converged && d < eps;
+                let back: f32 = look_from - t;
+                looking = gap;
+                if (gap) {
+                    look_from = t;
+                }
+                probing = probe;
+                if (probe) {
+                    probe_from = t;
+                    probe_d = d;
+                }
+                aside = probe || gap || look_miss;
+                advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, gap);
+                let doubled: f32 = min(reach + reach, PROBE_MAX);
+                reach = select(select(PROBE, reach, gap || look_miss), doubled, probe);
+            } else {
+                h = ok && d < eps;
+            }
+            hit = hit || h;
+            ok = ok && !h;
+            if (ok) {
+                prev_d = d;
+                prev_step = select(advance, 0.0, aside);
+                if (advance > 0.0) {
+                    last_step = advance;
+                }
+                t = t + advance;
+            }
+            alive = alive && !h && !(ok && t >= t1);
+            if (alive && GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u) {
+                break;
             }
         }
-        if (CAP_BEST && ok) {
-            let err: f32 = d / max(t, 1e-30);
-            if (err < best_err) {
-                best_err = err;
-                best_t = t;
-            }
-        }
-        let eps: f32 = epsilon_at(t, eps_rel);
-        var h: bool = false;
-        var advance: f32 = w * d;
-        var aside: bool = false;
-        if (REFINE) {
-            var close: bool = ok && d < eps * CONVERGED;
-            if (SLOPE_CHECK && close && d > 0.0) {
-                close = slope_at(dir * t, d, eps * SLOPE_STEP) >= MIN_SLOPE;
-            }
-            let probed: bool = ok && probing;
-            let looked: bool = ok && looking;
-            let look_hit: bool = looked && close;
-            let look_miss: bool = looked && !close;
-            let crossed: bool = probed && (d <= 0.0 || close);
-            let span: f32 = t - probe_from;
-            let gap: bool = probed && !crossed && probe_d + d < span;
-            let to_gap: f32 = (probe_d - d - span) * 0.5;
-            let plain: bool = ok && !looked && !crossed && !gap;
-            let converged: bool = plain && close;
-            h = look_hit || crossed || converged;
-            if (crossed) {
-                t = probe_from;
-            }
-            let probe: bool = plain && !converged && d < eps;
-            let back: f32 = look_from - t;
-            looking = gap;
-            if (gap) {
-                look_from = t;
-            }
-            probing = probe;
-            if (probe) {
-                probe_from = t;
-                probe_d = d;
-            }
-            aside = probe || gap || look_miss;
-            advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, gap);
-            let doubled: f32 = min(reach + reach, PROBE_MAX);
-            reach = select(select(PROBE, reach, gap || look_miss), doubled, probe);
-        } else {
-            h = ok && d < eps;
-        }
-        hit = hit || h;
-        ok = ok && !h;
-        if (ok) {
-            prev_d = d;
-            prev_step = select(advance, 0.0, aside);
-            if (advance > 0.0) {
-                last_step = advance;
-            }
-            t = t + advance;
-        }
-        alive = alive && !h && !(ok && t >= t1);
-        if (alive && GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u) {
+        if (!alive) {
             break;
         }
-    }
-    if (!alive) {
-        break;
-    }
-    // A grazing check is due (LaneState::check_grazing), or the ray is at the cap
-    // (retire_capped: the best candidate if it is a hit, else a grazed surface ahead, else a
-    // miss). At the cap with a check due, the check comes first, as on the CPU.
-    let due: bool = GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u;
-    let capped: bool = n >= max_steps;
-    let best_hit: bool = CAP_BEST && best_err * max(best_t, 1e-30) < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel);
-    if (capped) {
-        exhausted = true;
-        alive = false;
-        if (!CAP_BEST) {
-            break;
+        // A grazing check is due (LaneState::check_grazing), or the ray is at the cap
+        // (retire_capped: the best candidate if it is a hit, else a grazed surface ahead, else a
+        // miss). At the cap with a check due, the check comes first, as on the CPU.
+        let due: bool = GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u;
+        let capped: bool = n >= max_steps;
+        let best_hit: bool = CAP_BEST && best_err * max(best_t, 1e-30) < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel);
+        if (capped) {
+            exhausted = true;
+            alive = false;
+            if (!CAP_BEST) {
+                break;
+            }
+            if (!due && best_hit) {
+                t = best_t;
+                hit = true;
+                break;
+            }
         }
-        if (!due && best_hit) {
+        let closed: vec2<f32> = close_grazing(dir, t, prev_d, last_step, t1, eps_rel);
+        if (closed.y > 0.0) {
+            t = closed.x;
+            hit = true;
+            alive = false;
+        } else if (capped && due && best_hit) {
             t = best_t;
             hit = true;
-            break;
         }
-    }
-    let closed: vec2<f32> = close_grazing(dir, t, prev_d, last_step, t1, eps_rel);
-    if (closed.y > 0.0) {
-        t = closed.x;
-        hit = true;
-        alive = false;
-    } else if (capped && due && best_hit) {
-        t = best_t;
-        hit = true;
-    }
     }
     if (REFINE && hit) {
         // refine_hits: one more sphere step onto the surface.
