@@ -75,7 +75,7 @@ impl<T: Real> MarchParams<T> {
             refine: s.refine,
             bisect: 0,
             handoff: 0,
-            grazing_check: if s.step_cap == StepCap::Best && s.max_steps > GRAZING_CHECK { GRAZING_CHECK } else { 0 },
+            grazing_check: s.grazing_check(),
             slope_check: true,
             steps_before: 0,
         }

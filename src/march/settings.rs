@@ -72,6 +72,19 @@ impl MarchSettings {
         }
     }
 
+    /// How far outside a surface a hit may be accepted (the largest ε(t) over the range, for a
+    /// pixel no wider than π): what the scene's bounds are widened by before rays are clipped.
+    pub fn bounds_slack(&self) -> f64 {
+        let (abs, rel) = self.epsilon_terms(std::f64::consts::PI);
+        abs + rel * self.max_dist + 1e-6
+    }
+
+    /// The grazing-check period ([`GRAZING_CHECK`](super::GRAZING_CHECK) steps with
+    /// [`StepCap::Best`] and a longer cap; 0 = none).
+    pub fn grazing_check(&self) -> u32 {
+        if self.step_cap == StepCap::Best && self.max_steps > super::GRAZING_CHECK { super::GRAZING_CHECK } else { 0 }
+    }
+
     /// Checks every field; the message names the field and the value.
     pub fn validate(&self) -> Result<(), SettingsError> {
         let bad =

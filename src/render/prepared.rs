@@ -180,8 +180,7 @@ impl<T: Real> Prepared<T> {
         let materials = compile_materials::<T>(&tree, &scene.default_material, &mut table);
         let needs_normals = table.materials.iter().any(|m| m.needs_normal());
         // Hits are accepted up to ε(t) outside the surface: widen the box by the largest ε.
-        let (abs, rel) = scene.march.epsilon_terms(std::f64::consts::PI);
-        let slack = abs + rel * scene.march.max_dist + 1e-6;
+        let slack = scene.march.bounds_slack();
         let effects_cull = EffectsCull::new(&tree, &lighting, None);
         Prepared {
             scene: scene.clone(),

@@ -5,7 +5,7 @@
 
 use super::numbers::Numbers;
 use super::tree::TreeCode;
-use crate::march::{EpsilonMode, StepCap};
+use crate::march::StepCap;
 use crate::render::View;
 use crate::scene::Scene;
 use crate::sdf::{Material, Sdf, relocate, simplify};
@@ -89,7 +89,7 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
         ("CAP_BEST", "bool", (m.step_cap == StepCap::Best).to_string()),
         ("REFINE", "bool", m.refine.to_string()),
         ("SLOPE_CHECK", "bool", tree.has_loose_bound().to_string()),
-        ("GRAZING_CHECK", "u32", format!("{}u", grazing_check(scene))),
+        ("GRAZING_CHECK", "u32", format!("{}u", m.grazing_check())),
         ("NORMALS_TETRA", "bool", (scene.normals.mode == NormalMode::Tetra).to_string()),
         ("NEEDS_NORMALS", "bool", needs_normals.to_string()),
         ("SHADOWS", "bool", l.shadows.is_some().to_string()),
@@ -104,11 +104,10 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
     }
     s.push('\n');
     let (side, up, forward) = scene.camera.basis();
-    let eps_per_pixel = if m.epsilon_mode == EpsilonMode::Pixel { m.epsilon } else { 0.0 };
-    let eps_abs = if m.epsilon_mode == EpsilonMode::Absolute { m.epsilon } else { 0.0 };
-    // Hits are accepted up to ε(t) outside the surface: the clip box is widened by the largest ε
-    // (as the CPU's `Prepared` widens it).
-    let slack = eps_abs + eps_per_pixel * std::f64::consts::PI * m.max_dist + 1e-6;
+    // ε in scene units, and ε per radian of pixel angle (the shader knows the frame's).
+    let (eps_abs, eps_per_pixel) = m.epsilon_terms(1.0);
+    // Hits are accepted up to ε(t) outside the surface: the CPU widens the clip box as much.
+    let slack = m.bounds_slack();
     let clip = tree.bounds().expand(slack);
     let background = fog.map_or(scene.background, |f| f.colour);
     let scalars: [(&str, f64); 11] = [
@@ -173,16 +172,6 @@ pub(crate) fn material_table(materials: &[Material], n: &mut Numbers) -> String 
         }
     }
     s + "}\n\n"
-}
-
-/// The CPU's grazing-check period (`MarchParams::new`).
-fn grazing_check(scene: &Scene) -> u32 {
-    let m = &scene.march;
-    if m.step_cap == StepCap::Best && m.max_steps > crate::march::GRAZING_CHECK {
-        crate::march::GRAZING_CHECK
-    } else {
-        0
-    }
 }
 
 fn view_index(view: View) -> u32 {
