@@ -1,6 +1,8 @@
 //! Renders one scene of the random-scene differential suite and its error picture against the
 //! f64 reference, to look at a failure: `cargo run --release --example differential_scene --
-//! SEED [hard] [WxH]` writes `diff_SEED.png` (fast path) and `diff_SEED_error.png`.
+//! SEED [hard] [WxH] [pixels]` writes `diff_SEED.png` (fast path) and `diff_SEED_error.png`;
+//! `pixels` also lists each pixel where one picture hits and the other does not, with both
+//! depths and step counts.
 
 use octomarch::fuzzing::differential::{Mix, arbitrary_scene};
 use octomarch::{Outputs, RenderOptions, compare, error_image, render, render_reference};
@@ -17,6 +19,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (fast, reference) = (render(&scene, &opts), render_reference(&scene, &opts));
     let e = compare(&fast, &reference);
     println!("seed {seed} {mix:?}: {e:?}\ntree: {:?}\ncamera: {:?}", scene.sdf, scene.camera);
+    if args.iter().any(|a| a == "pixels") {
+        for (i, (f, r)) in fast.depth.iter().zip(&reference.depth).enumerate() {
+            if f.is_finite() != r.is_finite() {
+                let (x, y) = (i % fast.width as usize, i / fast.width as usize);
+                let (fs, rs) = (fast.steps[i], reference.steps[i]);
+                println!("({x}, {y}): fast t {f} in {fs} steps, reference t {r} in {rs} steps");
+            }
+        }
+    }
     fast.save_png(std::path::Path::new(&format!("diff_{seed}.png")))?;
     let mut err = fast.clone();
     err.rgba = error_image(&fast, &reference);

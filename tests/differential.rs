@@ -37,12 +37,11 @@ fn random_scenes_match_the_reference() {
 }
 
 /// The harder mix (floors looked along, nested warps, thin shells, scales down to 0.01 on an
-/// axis). The goal is none over 1 % and at most 2 % of scenes over 0.1 %; not there yet. Measured
-/// on these seeds: 1 of 64 over 0.1 %, and it is over 1 % (seed 1002, 1.8 %: a twist and a bend
-/// of an infinite repetition, whose rays crawl along its loose bound for hundreds of steps and
-/// stop within 16 ε of nothing the reference finds). Before, 2 over 0.1 % (the step cap 2048, no
-/// slope check); before hits became crossings (`PROBE`), 15 over 0.1 % and worst 2.2 %. This
-/// holds the line.
+/// axis): none over 1 % and at most 2 % of the scenes over 0.1 %. Measured on these seeds: 1 of
+/// 64 over 0.1 % (seed 1002, 0.12 %: a twist and a bend of an infinite repetition, whose sky rays
+/// crawl along its loose bound for about 12 000 steps to `max_dist`). Before, 1002 was 1.8 %
+/// (hits on small loose bounds, the cap at 8192); before hits became crossings (`PROBE`), 15 over
+/// 0.1 % and worst 2.2 %.
 #[test]
 fn hard_random_scenes_stay_within_their_bounds() {
     let r = run(Mix::Hard, 1000..1064);
@@ -50,9 +49,13 @@ fn hard_random_scenes_stay_within_their_bounds() {
     let over_1 = r.iter().filter(|x| x.0 > 0.01).count();
     eprintln!("hard: {} scenes, {over_01} over 0.1 %, {over_1} over 1 %, worst {:?}", r.len(), &r[..r.len().min(5)]);
     assert!(r.len() >= 50, "only {} seeds gave scenes", r.len());
-    assert!(over_1 <= 1, "{over_1} hard scenes over 1 %: {:?}", &r[..over_1]);
-    assert!(over_01 <= 1, "{over_01} of {} hard scenes over 0.1 %: {:?}", r.len(), &r[..over_01]);
-    assert!(r[0].0 <= 0.02, "worst hard scene {:?}", r[0]);
+    assert_eq!(over_1, 0, "hard scenes over 1 %: {:?}", &r[..over_1]);
+    assert!(
+        over_01 as f64 <= 0.02 * r.len() as f64,
+        "{over_01} of {} hard scenes over 0.1 %: {:?}",
+        r.len(),
+        &r[..over_01]
+    );
 }
 
 /// The `differential` fuzz target's first finding (3 bytes, after 4 538 scenes): a 5 cm sphere
@@ -122,16 +125,29 @@ fn hard_seeds_whose_rays_crawled_under_warps_and_squashes() {
 
 /// The `differential` fuzz target's fourth and fifth findings (5 and 4 bytes, after 7 455 and
 /// 1 749 scenes): 5 cm spheres two or three units out along every axis under a bend, a twist and
-/// a bend, drawn out into filaments thinner than a pixel: 0.41 % and 0.19 %. Not crawls, and not
-/// f32 rounding (the same march in f64 gives the same pixels): they are fast-path rays that pass
-/// a filament within about ε/8 of the fast path's ε (0.003 of a pixel) and converge there, where
-/// the bound's slope is 0.36–0.65; with the reference's ε (0.001 of a pixel) the same march agrees
-/// with it (0.02 % and 0 %). Converging on the first-order distance `d/slope` instead was tried
-/// (0.21 % and 0.12 %, and hard seed 1002 1.8 → 2.8 %) and dropped. Kept as failing cases:
-/// `cargo test --release --test differential -- --ignored`.
+/// a bend, drawn out into filaments thinner than a pixel: 0.41 % and 0.19 %. Fast-path rays passed
+/// a filament within ε/8 and counted as converged, the bound's forward-difference slope there
+/// (0.36–0.65) passing the slope check of the time. Under a warp a hit is now a crossing, never a
+/// small distance alone, and both match.
 #[test]
-#[ignore = "known failure: sub-pixel filaments under three nested warps, within the fast path's ε"]
 fn fuzz_findings_small_spheres_under_alternating_warps() {
     octomarch::fuzzing::differential::differential_property(&[0x55, 0x28, 0x55, 0x20, 0x03]);
     octomarch::fuzzing::differential::differential_property(&[0x13, 0x13, 0x3e, 0x2b]);
+}
+
+/// Hard seeds that failed while a small distance under a loose bound could be a hit (when its
+/// slope by forward differences was at least 1/4): 1160, a bend of a twist of a repetition, hits
+/// near `max_dist` that the reference does not find (1.5 %); 1236, the rims of a squashed shell
+/// (0.42 %); 1205 (0.41 %). A hit under a warp or a loose scale is now a crossing.
+#[test]
+fn hard_seeds_whose_rims_read_small_loose_bounds() {
+    assert_seeds_match(Mix::Hard, &[1160, 1236, 1205]);
+}
+
+/// A hard seed whose rays need more than 8192 steps: 1426, a twisted shell of a twisted plane
+/// that nothing bounds (51 %: every ray reached the cap of 8192 and the cap rule guessed, the
+/// reference's rays take 15 000–23 000 steps). With 16 384 steps it was still 9.6 %.
+#[test]
+fn hard_seed_whose_rays_need_the_long_cap() {
+    assert_seeds_match(Mix::Hard, &[1426]);
 }

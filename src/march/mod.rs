@@ -17,7 +17,7 @@ pub use stream::march_stream;
 pub use tile::{Strategy, TileCost, TileMarcher};
 
 use state::LaneState;
-pub use state::{CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, MIN_SLOPE, PROBE, PROBE_MAX, SLOPE_STEP};
+pub use state::{CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, PROBE, PROBE_MAX};
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
@@ -54,10 +54,11 @@ pub struct MarchParams<T> {
     /// Steps the rays took before this march (a ray handed on from a packet): where the grazing
     /// checks' count starts.
     pub steps_before: u32,
-    /// Whether a ray whose distance falls below [`CONVERGED`] thresholds has the distance's slope
-    /// measured before it counts as a hit ([`MIN_SLOPE`]): needed only for trees whose bound can
-    /// be loose ([`Sdf::has_loose_bound`](crate::Sdf::has_loose_bound)); on by default.
-    pub slope_check: bool,
+    /// Whether the tree's bound can be loose ([`Sdf::has_loose_bound`](crate::Sdf::has_loose_bound)):
+    /// then a hit is a crossing, never a distance below [`CONVERGED`] thresholds alone. On by
+    /// default (safe for every tree); the renderer turns it off per tile where the tile's tree
+    /// has no warp or loose scale.
+    pub loose_bound: bool,
 }
 
 impl<T: Real> MarchParams<T> {
@@ -76,7 +77,7 @@ impl<T: Real> MarchParams<T> {
             bisect: 0,
             handoff: 0,
             grazing_check: s.grazing_check(),
-            slope_check: true,
+            loose_bound: true,
             steps_before: 0,
         }
     }
@@ -126,7 +127,8 @@ pub fn march<T: Real>(
         if !T::any(s.active) {
             break;
         }
-        evals += 1 + s.step(f(&(*origin + *dir * s.t)), f, (origin, dir), m);
+        s.step(f(&(*origin + *dir * s.t)), m);
+        evals += 1;
         if m.grazing_check > 0 && (steps + m.steps_before).is_multiple_of(m.grazing_check) {
             evals += s.check_grazing(f, (origin, dir), m);
         }

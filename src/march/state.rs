@@ -24,40 +24,16 @@ pub const PROBE: f64 = 0.25;
 pub const PROBE_MAX: f64 = 4.0;
 
 /// With refinement on, a ray this close to a surface (in hit thresholds ε(t)) is a hit without a
-/// probe: it has all but converged on the surface, provided the bound there is not loose (see
-/// [`MIN_SLOPE`]).
+/// probe: it has all but converged on the surface. Only where the bound is tight: under warps and
+/// strong non-uniform scales ([`MarchParams::loose_bound`]) the bound can be hundreds of times
+/// below the distance, a ray passing a rim a pixel away reads a bound below ε/8, and there a hit
+/// is a crossing and nothing else.
 pub const CONVERGED: f64 = 0.125;
-
-/// A distance below [`CONVERGED`] thresholds counts as converged only where its gradient is at
-/// least this long: then the surface lies within `d / MIN_SLOPE`. Under warps and strong
-/// non-uniform scales the bound can be hundreds of times below the distance, and a ray passing a
-/// rim a pixel away sees a bound below ε/8; its slope, measured by forward differences of
-/// [`SLOPE_STEP`] ε, tells the two apart (1 at a surface with a tight bound, and at one the
-/// distance only touches).
-pub const MIN_SLOPE: f64 = 0.25;
-
-/// The forward differences' step for [`MIN_SLOPE`], in ε(t): long enough that rounding in the
-/// lane type and features thinner than ε do not decide the slope (ε/8, ε and 4 ε left 8, 6 and 4
-/// rim pixels of `stress/disc_needle` apart from the reference; 16 ε none).
-pub const SLOPE_STEP: f64 = 16.0;
 
 /// Every this many steps, with [`StepCap::Best`], a ray still marching is checked for a surface it
 /// grazes ahead (and closed on it), so that grazed floors and horizons cost about what they cost
 /// under a cap of this many steps while rays that crawl along loose bounds get the whole cap.
 pub const GRAZING_CHECK: u32 = 512;
-
-/// The length of the distance's gradient at `p` (where it is `d`), by forward differences of
-/// step `h`: about 1 near a surface whose bound is tight, far below 1 where the bound is much
-/// smaller than the distance (under warps and strong non-uniform scales). Out of line: it runs
-/// rarely, and inlined into the step it would crowd the march's hot loop.
-#[inline(never)]
-fn slope_at<T: Real>(f: &Eval<T>, p: V3<T>, d: T, h: T) -> T {
-    let inv = T::one() / h;
-    let dx = (f(&V3::new(p.x + h, p.y, p.z)) - d) * inv;
-    let dy = (f(&V3::new(p.x, p.y + h, p.z)) - d) * inv;
-    let dz = (f(&V3::new(p.x, p.y, p.z + h)) - d) * inv;
-    (dx * dx + dy * dy + dz * dz).sqrt()
-}
 
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]
@@ -154,13 +130,11 @@ impl<T: Real> LaneState<T> {
     /// the unbounding spheres of two consecutive points no longer overlap — is undone back to the
     /// last safe point and that lane continues with ω = 1.
     ///
-    /// `f` and `ray` are the distance and the lanes' rays, `d` being `f` at `ray`'s point `t`:
-    /// with refinement, lanes within [`CONVERGED`] thresholds have their slope measured there
-    /// ([`MIN_SLOPE`]). Returns the packet evaluations that took (0, or 3 when a lane was close).
+    /// Where the bound can be loose ([`MarchParams::loose_bound`]) a distance below
+    /// [`CONVERGED`] thresholds is not a hit by itself: only a crossing is.
     #[inline]
-    pub fn step(&mut self, d: T, f: &Eval<T>, ray: (&V3<T>, &V3<T>), m: &MarchParams<T>) -> u32 {
+    pub fn step(&mut self, d: T, m: &MarchParams<T>) {
         let (zero, one) = (T::zero(), T::one());
-        let mut evals = 0;
         let active = self.active;
         self.steps = self.steps + T::select(active, one, zero);
         let mut ok = active;
@@ -180,13 +154,8 @@ impl<T: Real> LaneState<T> {
         }
         let eps = m.epsilon(self.t);
         let (h, step, aside) = if m.refine {
-            let mut close = ok & d.lt(eps * T::splat(CONVERGED));
-            if m.slope_check && T::any(close & d.gt(zero)) {
-                let p = *ray.0 + *ray.1 * self.t;
-                let steep = slope_at(f, p, d, eps * T::splat(SLOPE_STEP)).ge(T::splat(MIN_SLOPE));
-                close = close & (d.le(zero) | steep);
-                evals = 3;
-            }
+            // On or inside counts everywhere; all but converged only where the bound is tight.
+            let close = ok & if m.loose_bound { d.le(zero) } else { d.lt(eps * T::splat(CONVERGED)) };
             let (probed, looked) = (ok & self.probing, ok & self.looking);
             // A look that finds the surface is a hit there; one that does not sends the ray back
             // to the probe it came from.
@@ -229,7 +198,6 @@ impl<T: Real> LaneState<T> {
         self.last_step = T::select(ok & step.gt(zero), step, self.last_step);
         self.t = T::select(ok, self.t + step, self.t);
         self.active = active & !h & !(ok & self.t.ge(self.t1));
-        evals
     }
 
     /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet

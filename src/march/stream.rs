@@ -68,7 +68,8 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
             }
             return stats;
         }
-        stats.evals += 1 + s.step(f(&(*origin + dir * s.t)), f, (origin, &dir), m);
+        s.step(f(&(*origin + dir * s.t)), m);
+        stats.evals += 1;
         stats.evals += s.check_grazing(f, (origin, &dir), m);
         let capped = s.active & s.steps.ge(max_steps);
         if T::any(capped) {

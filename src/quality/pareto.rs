@@ -26,17 +26,17 @@ pub struct ParetoPoint {
     pub on_front: bool,
 }
 
-/// The sweep: ε on an absolute and a pixel ladder, ω ∈ {1, 1.2, 1.4, 1.6}, three step caps,
-/// both normal stencils, the article's cap rule against best-candidate-plus-refinement, and the
-/// skipping: none (the article's loop), bounds, bounds and cone pre-pass. The distance range
-/// stays the scene's.
+/// The sweep: ε on an absolute and a pixel ladder, ω ∈ {1, 1.2, 1.4, 1.6}, three step caps (64,
+/// 255 and the default's), both normal stencils, the article's cap rule against
+/// best-candidate-plus-refinement, and the skipping: none (the article's loop), bounds, bounds
+/// and cone pre-pass. The distance range stays the scene's.
 pub fn settings_grid(base: &Settings) -> Vec<Settings> {
     let mut eps: Vec<(EpsilonMode, f64)> = [1e-3, 1e-4, 1e-5].iter().map(|&e| (EpsilonMode::Absolute, e)).collect();
     eps.extend([0.1, 0.03, 0.01, 0.003].iter().map(|&e| (EpsilonMode::Pixel, e)));
     let mut grid = Vec::new();
     for &(epsilon_mode, epsilon) in &eps {
         for omega in [1.0, 1.2, 1.4, 1.6] {
-            for max_steps in [64, 255, 8192] {
+            for max_steps in [64, 255, MarchSettings::default().max_steps] {
                 for mode in [NormalMode::Central, NormalMode::Tetra] {
                     for (step_cap, refine) in [(StepCap::Miss, false), (StepCap::Best, true)] {
                         for (bounds, cone) in [(false, false), (true, false), (true, true)] {

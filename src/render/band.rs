@@ -374,9 +374,9 @@ fn march_tile<T: Real>(
         dist: tree.dist,
         single: tree.single,
         origin: band.origin,
-        // A tile whose pruned tree has no warp or loose scale left skips the slope checks.
+        // A tile whose pruned tree has no warp or loose scale left may converge without crossing.
         params: &MarchParams {
-            slope_check: tree.loose_bound && band.packets.params.slope_check,
+            loose_bound: tree.loose_bound && band.packets.params.loose_bound,
             ..*band.packets.params
         },
         strategy,

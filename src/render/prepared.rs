@@ -57,8 +57,8 @@ pub struct Prepared<T: Real> {
     /// Whether the tree is 1-Lipschitz (see [`Sdf::lipschitz`]): shadow rays then step over
     /// open-space samples whose outcome that bound already decides.
     pub lipschitz: bool,
-    /// Whether the tree's bound can be loose ([`Sdf::has_loose_bound`]): converging rays then
-    /// have their slope checked.
+    /// Whether the tree's bound can be loose ([`Sdf::has_loose_bound`]): a hit is then a crossing,
+    /// never a small distance alone.
     pub loose_bound: bool,
     /// The compiled tree (simplified, camera-relative).
     tree: Sdf,

@@ -3,12 +3,10 @@
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
 // generated in front of this file. Points are relative to the camera's eye, which is the origin.
 
-// march::PROBE, PROBE_MAX, CONVERGED, MIN_SLOPE, SLOPE_STEP, CAP_HIT_FACTOR, and the f32 floor of ε.
+// march::PROBE, PROBE_MAX, CONVERGED, CAP_HIT_FACTOR, and the f32 floor of ε.
 const PROBE: f32 = 0.25;
 const PROBE_MAX: f32 = 4.0;
 const CONVERGED: f32 = 0.125;
-const MIN_SLOPE: f32 = 0.25;
-const SLOPE_STEP: f32 = 16.0;
 const CAP_HIT_FACTOR: f32 = 16.0;
 const EPS_FLOOR: f32 = 9.5367431640625e-7;
 
@@ -43,24 +41,14 @@ fn axis_offset(a: u32, h: f32) -> vec3<f32> {
     return vec3(select(0.0, h, a == 0u), select(0.0, h, a == 1u), select(0.0, h, a == 2u));
 }
 
-// state::slope_at: the distance's gradient length by forward differences of step h.
-//
-// Every loop that evaluates the tree starts at `loop_start()`, 0 but not known to the compiler:
-// shader compilers inline the tree at every call and unroll loops of known trip count, and one
-// copy of a large tree per iteration made compiling a showcase frame take minutes.
-fn slope_at(p: vec3<f32>, d: f32, h: f32) -> f32 {
-    let inv: f32 = 1.0 / h;
-    var sum: f32 = 0.0;
-    for (var a: u32 = loop_start(); a < 3u; a = a + 1u) {
-        let g: f32 = (sdf(p + axis_offset(a, h)) - d) * inv;
-        sum = sum + g * g;
-    }
-    return sqrt(sum);
-}
 
 // LaneState::close_grazing: where the last two distances, extrapolated, reach zero before the
 // ray's end, the point just past the root is tried, and a sign change is bisected onto the
 // surface. Returns (t, 1) for a hit, (0, 0) otherwise.
+//
+// Every loop that evaluates the tree starts at `loop_start()`, 0 but not known to the compiler:
+// shader compilers inline the tree at every call and unroll loops of known trip count, and one
+// copy of a large tree per iteration made compiling a showcase frame take minutes.
 fn close_grazing(dir: vec3<f32>, last_t: f32, prev_d: f32, last_step: f32, t1: f32, eps_rel: f32) -> vec2<f32> {
     if (!(last_step > 0.0)) {
         return vec2(0.0, 0.0);
@@ -147,10 +135,8 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
             var advance: f32 = w * d;
             var aside: bool = false;
             if (REFINE) {
-                var close: bool = ok && d < eps * CONVERGED;
-                if (SLOPE_CHECK && close && d > 0.0) {
-                    close = slope_at(dir * t, d, eps * SLOPE_STEP) >= MIN_SLOPE;
-                }
+                // Where the bound can be loose a hit is a crossing (state::CONVERGED).
+                let close: bool = ok && (d <= 0.0 || (!LOOSE_BOUND && d < eps * CONVERGED));
                 let probed: bool = ok && probing;
                 let looked: bool = ok && looking;
                 let look_hit: bool = looked && close;

@@ -88,7 +88,7 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
         ("OVER_RELAX", "bool", (m.omega > 1.0).to_string()),
         ("CAP_BEST", "bool", (m.step_cap == StepCap::Best).to_string()),
         ("REFINE", "bool", m.refine.to_string()),
-        ("SLOPE_CHECK", "bool", tree.has_loose_bound().to_string()),
+        ("LOOSE_BOUND", "bool", tree.has_loose_bound().to_string()),
         ("GRAZING_CHECK", "u32", format!("{}u", m.grazing_check())),
         ("NORMALS_TETRA", "bool", (scene.normals.mode == NormalMode::Tetra).to_string()),
         ("NEEDS_NORMALS", "bool", needs_normals.to_string()),
