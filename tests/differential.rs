@@ -151,3 +151,16 @@ fn hard_seeds_whose_rims_read_small_loose_bounds() {
 fn hard_seed_whose_rays_need_the_long_cap() {
     assert_seeds_match(Mix::Hard, &[1426]);
 }
+
+/// The `differential` fuzz target's sixth finding (6 bytes, after 16 920 scenes in a 10-minute
+/// run, 2026-12-17, once hits under warps became crossings only): 5 cm spheres three units out
+/// under a bend, a twist and a bend, 0.135 % (7 pixels). Now the other way round: the reference
+/// crosses a filament the fast path misses. The rays graze it, inside by at most 8e-6 for about
+/// 2e-4 of their length (ε there is 3.2e-4, and f32 resolves the dip: the same values to 1e-8),
+/// and the fast path's probes and looks land on either side of the dip. Kept as a failing case:
+/// `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: rays that graze sub-pixel filaments under three warps, crossed by 8e-6"]
+fn fuzz_finding_filaments_grazed_by_a_hair() {
+    octomarch::fuzzing::differential::differential_property(&[0x29, 0x41, 0x7a, 0x12, 0x29, 0x41]);
+}
