@@ -154,13 +154,32 @@ fn hard_seed_whose_rays_need_the_long_cap() {
 
 /// The `differential` fuzz target's sixth finding (6 bytes, after 16 920 scenes in a 10-minute
 /// run, 2026-12-17, once hits under warps became crossings only): 5 cm spheres three units out
-/// under a bend, a twist and a bend, 0.135 % (7 pixels). Now the other way round: the reference
-/// crosses a filament the fast path misses. The rays graze it, inside by at most 8e-6 for about
-/// 2e-4 of their length (ε there is 3.2e-4, and f32 resolves the dip: the same values to 1e-8),
-/// and the fast path's probes and looks land on either side of the dip. Kept as a failing case:
-/// `cargo test --release --test differential -- --ignored`.
+/// under a bend, a twist and a bend, 0.135 % (7 pixels), the reference crossing a filament the
+/// fast path missed. The rays graze it, inside by at most 8e-6 for about 2e-4 of their length (ε
+/// there is 3.2e-4, and f32 resolves the dip), and one look into the probe's gap landed beside
+/// the dip; a look that misses within ε/8 now looks on (`MORE_LOOKS`).
 #[test]
-#[ignore = "known failure: rays that graze sub-pixel filaments under three warps, crossed by 8e-6"]
 fn fuzz_finding_filaments_grazed_by_a_hair() {
     octomarch::fuzzing::differential::differential_property(&[0x29, 0x41, 0x7a, 0x12, 0x29, 0x41]);
+}
+
+/// The `differential` fuzz target's seventh finding (2 bytes, at once after the further looks):
+/// a sphere minus itself under a twist. Its distance `|d|` only touches zero, and under a loose
+/// bound only a crossing is a hit, so the reference (f64) shows nothing; the fast path (f32)
+/// read exactly 0 at a few probes and took them for crossings (0.37 %). Under a loose bound a
+/// point is inside only where the distance is negative.
+#[test]
+fn fuzz_finding_a_twisted_surface_the_distance_only_touches() {
+    octomarch::fuzzing::differential::differential_property(&[0xee, 0x8a]);
+}
+
+/// The `differential` fuzz target's eighth finding (7 bytes, after about 3 600 scenes of a
+/// 10-minute run, 2026-12-17, final code): a bend of a plane's shell 2e-4 thick, minus a small
+/// sphere, seen along the sheet: 1.8 %. Thin sheets under warps seen at grazing angles are
+/// what the fuzz target still finds (see the README's random-scene section). Kept as a failing
+/// case: `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: a bent sheet 2e-4 thick seen at a grazing angle"]
+fn fuzz_finding_a_bent_thin_sheet() {
+    octomarch::fuzzing::differential::differential_property(&[0x81, 0x5e, 0x64, 0x0a, 0x27, 0x1d, 0x54]);
 }

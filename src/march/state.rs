@@ -30,6 +30,13 @@ pub const PROBE_MAX: f64 = 4.0;
 /// is a crossing and nothing else.
 pub const CONVERGED: f64 = 0.125;
 
+/// With refinement on, a probe's gap gets one look at its lowest point; a look that misses within
+/// [`CONVERGED`] thresholds of a surface may have landed beside a narrow dip (a filament the ray
+/// grazes) and looks on into what is left of the gap. This many such further looks a ray may take
+/// in all: enough to find the dip, few enough that rays crawling along loose bounds, which leave
+/// gaps every few probes, do not spend their steps on them.
+pub const MORE_LOOKS: f64 = 6.0;
+
 /// Every this many steps, with [`StepCap::Best`], a ray still marching is checked for a surface it
 /// grazes ahead (and closed on it), so that grazed floors and horizons cost about what they cost
 /// under a cap of this many steps while rays that crawl along loose bounds get the whole cap.
@@ -68,9 +75,13 @@ pub(crate) struct LaneState<T: Real> {
     probe_d: T,
     /// How far the next probe reaches past the safe step, in ε(t).
     reach: T,
-    /// Lanes whose current point is a look into a probe's gap, and the probe it returns to.
+    /// Lanes whose current point is a look into a probe's gap; the probe it returns to and the
+    /// distance there.
     looking: T::Mask,
     look_from: T,
+    look_d: T,
+    /// Further looks the ray may still take (see [`MORE_LOOKS`]).
+    looks_left: T,
 }
 
 impl<T: Real> LaneState<T> {
@@ -96,6 +107,8 @@ impl<T: Real> LaneState<T> {
             reach: T::splat(PROBE),
             looking: T::mask_splat(false),
             look_from: t0,
+            look_d: T::zero(),
+            looks_left: T::splat(MORE_LOOKS),
         }
     }
 
@@ -121,6 +134,8 @@ impl<T: Real> LaneState<T> {
         self.probe_d = T::select(fresh, zero, self.probe_d);
         self.looking = self.looking & !fresh;
         self.look_from = T::select(fresh, t0, self.look_from);
+        self.look_d = T::select(fresh, zero, self.look_d);
+        self.looks_left = T::select(fresh, T::splat(MORE_LOOKS), self.looks_left);
     }
 
     /// One step of every active lane, `d` being the distance at its current point. Without
@@ -154,21 +169,40 @@ impl<T: Real> LaneState<T> {
         }
         let eps = m.epsilon(self.t);
         let (h, step, aside) = if m.refine {
-            // On or inside counts everywhere; all but converged only where the bound is tight.
-            let close = ok & if m.loose_bound { d.le(zero) } else { d.lt(eps * T::splat(CONVERGED)) };
+            // Inside counts everywhere, all but converged only where the bound is tight. Under a
+            // loose bound a distance of exactly 0 is not inside either: a surface the distance
+            // only touches (a shape minus itself) reads 0 only where rounding lands on it, which
+            // happens in f32 and hardly in f64.
+            let close = ok & if m.loose_bound { d.lt(zero) } else { d.lt(eps * T::splat(CONVERGED)) };
             let (probed, looked) = (ok & self.probing, ok & self.looking);
-            // A look that finds the surface is a hit there; one that does not sends the ray back
-            // to the probe it came from.
+            // A look that finds the surface is a hit there.
             let look_hit = looked & close;
             let look_miss = looked & !close;
-            // A probe inside or on the surface: a crossing, the hit is where it was taken from.
-            let crossed = probed & (d.le(zero) | close);
+            // A probe inside (or all but on) the surface: a crossing, the hit is where it was
+            // taken from.
+            let crossed = probed & close;
             // A probe outside whose unbounding sphere and its origin's leave a gap: something may
             // lie between (a sheet thinner than the probe's reach, a surface the distance only
-            // touches), so the next point is the gap's lowest point.
+            // touches, the dip of a grazed filament), so the next point is the gap's lowest point.
             let span = self.t - self.probe_from;
             let gap = probed & !crossed & (self.probe_d + d).lt(span);
-            let to_gap = (self.probe_d - d - span) * T::splat(0.5);
+            // A look that misses within ε/8 of a surface may have landed beside a dip: while the
+            // ray has looks left, it looks on into the part of the gap before the look if that is
+            // still open (the part after it is given up), else into the part after it, the look
+            // becoming the safe point. Otherwise it goes back to the probe and marches on.
+            let more = look_miss & self.looks_left.gt(zero) & d.lt(eps * T::splat(CONVERGED));
+            let before = more & (self.probe_d + d).lt(span);
+            let after = more & !before & (d + self.look_d).lt(self.look_from - self.t);
+            self.look_from = T::select(before, self.t, self.look_from);
+            self.look_d = T::select(before, d, self.look_d);
+            self.probe_from = T::select(after, self.t, self.probe_from);
+            self.probe_d = T::select(after, d, self.probe_d);
+            let look_on = before | after;
+            self.looks_left = T::select(look_on, self.looks_left - one, self.looks_left);
+            // The lowest point of the (part of the) gap between the safe point and its far end.
+            let (lo, d_lo) = (self.probe_from, self.probe_d);
+            let (hi, d_hi) = (T::select(gap, self.t, self.look_from), T::select(gap, d, self.look_d));
+            let to_gap = (lo + hi + d_lo - d_hi) * T::splat(0.5) - self.t;
             // Every other point, a probe that stayed outside included, is an ordinary one.
             let plain = ok & !looked & !crossed & !gap;
             let converged = plain & close;
@@ -176,14 +210,19 @@ impl<T: Real> LaneState<T> {
             self.t = T::select(crossed, self.probe_from, self.t);
             let probe = plain & !converged & d.lt(eps);
             let back = self.look_from - self.t;
-            self.looking = gap;
+            let into_gap = gap | look_on;
+            self.looking = into_gap;
             self.look_from = T::select(gap, self.t, self.look_from);
+            self.look_d = T::select(gap, d, self.look_d);
             self.probing = probe;
             self.probe_from = T::select(probe, self.t, self.probe_from);
             self.probe_d = T::select(probe, d, self.probe_d);
             let aside = probe | gap | look_miss;
-            let step =
-                T::select(gap, to_gap, T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)));
+            let step = T::select(
+                into_gap,
+                to_gap,
+                T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)),
+            );
             let doubled = (self.reach + self.reach).min(T::splat(PROBE_MAX));
             self.reach = T::select(probe, doubled, T::select(gap | look_miss, self.reach, T::splat(PROBE)));
             (h, step, aside)

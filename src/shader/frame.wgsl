@@ -3,10 +3,11 @@
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
 // generated in front of this file. Points are relative to the camera's eye, which is the origin.
 
-// march::PROBE, PROBE_MAX, CONVERGED, CAP_HIT_FACTOR, and the f32 floor of ε.
+// march::PROBE, PROBE_MAX, CONVERGED, MORE_LOOKS, CAP_HIT_FACTOR, and the f32 floor of ε.
 const PROBE: f32 = 0.25;
 const PROBE_MAX: f32 = 4.0;
 const CONVERGED: f32 = 0.125;
+const MORE_LOOKS: f32 = 6.0;
 const CAP_HIT_FACTOR: f32 = 16.0;
 const EPS_FLOOR: f32 = 9.5367431640625e-7;
 
@@ -104,6 +105,8 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     var reach: f32 = PROBE;
     var looking: bool = false;
     var look_from: f32 = t0;
+    var look_d: f32 = 0.0;
+    var looks_left: f32 = MORE_LOOKS;
     let max_steps: u32 = u32(c_max_steps());
     var n: u32 = 0u;
     // Stepping stops for a grazing check or the cap, both handled below, so the tree's code
@@ -136,15 +139,33 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
             var aside: bool = false;
             if (REFINE) {
                 // Where the bound can be loose a hit is a crossing (state::CONVERGED).
-                let close: bool = ok && (d <= 0.0 || (!LOOSE_BOUND && d < eps * CONVERGED));
+                let close: bool = ok && (d < 0.0 || (!LOOSE_BOUND && d < eps * CONVERGED));
                 let probed: bool = ok && probing;
                 let looked: bool = ok && looking;
                 let look_hit: bool = looked && close;
                 let look_miss: bool = looked && !close;
-                let crossed: bool = probed && (d <= 0.0 || close);
+                let crossed: bool = probed && close;
                 let span: f32 = t - probe_from;
                 let gap: bool = probed && !crossed && probe_d + d < span;
-                let to_gap: f32 = (probe_d - d - span) * 0.5;
+                // A look that missed within ε/8 looks on, before itself or after (LaneState::step).
+                let more: bool = look_miss && looks_left > 0.0 && d < eps * CONVERGED;
+                let before: bool = more && probe_d + d < span;
+                let after: bool = more && !before && d + look_d < look_from - t;
+                if (before) {
+                    look_from = t;
+                    look_d = d;
+                }
+                if (after) {
+                    probe_from = t;
+                    probe_d = d;
+                }
+                let look_on: bool = before || after;
+                if (look_on) {
+                    looks_left = looks_left - 1.0;
+                }
+                let hi: f32 = select(look_from, t, gap);
+                let d_hi: f32 = select(look_d, d, gap);
+                let to_gap: f32 = (probe_from + hi + probe_d - d_hi) * 0.5 - t;
                 let plain: bool = ok && !looked && !crossed && !gap;
                 let converged: bool = plain && close;
                 h = look_hit || crossed || converged;
@@ -153,9 +174,11 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 }
                 let probe: bool = plain && !converged && d < eps;
                 let back: f32 = look_from - t;
-                looking = gap;
+                let into_gap: bool = gap || look_on;
+                looking = into_gap;
                 if (gap) {
                     look_from = t;
+                    look_d = d;
                 }
                 probing = probe;
                 if (probe) {
@@ -163,7 +186,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     probe_d = d;
                 }
                 aside = probe || gap || look_miss;
-                advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, gap);
+                advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, into_gap);
                 let doubled: f32 = min(reach + reach, PROBE_MAX);
                 reach = select(select(PROBE, reach, gap || look_miss), doubled, probe);
             } else {
