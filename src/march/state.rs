@@ -173,7 +173,8 @@ impl<T: Real> LaneState<T> {
             // loose bound a distance of exactly 0 is not inside either: a surface the distance
             // only touches (a shape minus itself) reads 0 only where rounding lands on it, which
             // happens in f32 and hardly in f64.
-            let close = ok & if m.loose_bound { d.lt(zero) } else { d.lt(eps * T::splat(CONVERGED)) };
+            let near = d.lt(eps * T::splat(CONVERGED));
+            let close = ok & if m.loose_bound { d.lt(zero) } else { near };
             let (probed, looked) = (ok & self.probing, ok & self.looking);
             // A look that finds the surface is a hit there.
             let look_hit = looked & close;
@@ -190,7 +191,7 @@ impl<T: Real> LaneState<T> {
             // ray has looks left, it looks on into the part of the gap before the look if that is
             // still open (the part after it is given up), else into the part after it, the look
             // becoming the safe point. Otherwise it goes back to the probe and marches on.
-            let more = look_miss & self.looks_left.gt(zero) & d.lt(eps * T::splat(CONVERGED));
+            let more = look_miss & self.looks_left.gt(zero) & near;
             let before = more & (self.probe_d + d).lt(span);
             let after = more & !before & (d + self.look_d).lt(self.look_from - self.t);
             self.look_from = T::select(before, self.t, self.look_from);

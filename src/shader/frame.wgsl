@@ -1,15 +1,9 @@
 // One pixel of an octomarch frame: the ray, the march, the normal, the material and the shading,
 // each the shader twin of the CPU's code for one lane (src/march/state.rs, src/shade). The scene's
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
-// generated in front of this file. Points are relative to the camera's eye, which is the origin.
-
-// march::PROBE, PROBE_MAX, CONVERGED, MORE_LOOKS, CAP_HIT_FACTOR, and the f32 floor of ε.
-const PROBE: f32 = 0.25;
-const PROBE_MAX: f32 = 4.0;
-const CONVERGED: f32 = 0.125;
-const MORE_LOOKS: f32 = 6.0;
-const CAP_HIT_FACTOR: f32 = 16.0;
-const EPS_FLOOR: f32 = 9.5367431640625e-7;
+// generated in front of this file, and so are the march's rule constants (PROBE, PROBE_MAX,
+// CONVERGED, MORE_LOOKS, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written from Rust). Points are
+// relative to the camera's eye, which is the origin.
 
 // What a march found (march::MarchResult for one ray).
 struct Marched {

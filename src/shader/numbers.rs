@@ -57,7 +57,7 @@ pub(crate) fn slot(i: usize) -> String {
 }
 
 /// An `f32` as a literal both WGSL and GLSL read as a float, with every digit it needs.
-fn literal(x: f32) -> String {
+pub(crate) fn literal(x: f32) -> String {
     let s = format!("{x:?}");
     if s.contains(['.', 'e']) { s } else { format!("{s}.0") }
 }

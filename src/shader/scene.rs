@@ -3,9 +3,9 @@
 //! (the tree's shape, which settings are on, how many lights and materials, the view); what
 //! changes each frame (camera, numbers of the tree, lights, colours) is numbers.
 
-use super::numbers::Numbers;
+use super::numbers::{Numbers, literal};
 use super::tree::TreeCode;
-use crate::march::StepCap;
+use crate::march::{CAP_HIT_FACTOR, CONVERGED, MORE_LOOKS, PROBE, PROBE_MAX, StepCap};
 use crate::render::View;
 use crate::scene::Scene;
 use crate::sdf::{Material, Sdf, relocate, simplify};
@@ -101,6 +101,18 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
     ];
     for (name, ty, value) in consts {
         let _ = writeln!(s, "const {name}: {ty} = {value};");
+    }
+    // The march's rules, the CPU's own numbers (the f32 floor of ε is `MarchParams::eps_floor`).
+    let rules = [
+        ("PROBE", PROBE),
+        ("PROBE_MAX", PROBE_MAX),
+        ("CONVERGED", CONVERGED),
+        ("MORE_LOOKS", MORE_LOOKS),
+        ("CAP_HIT_FACTOR", CAP_HIT_FACTOR),
+        ("EPS_FLOOR", 8.0 * f32::EPSILON as f64),
+    ];
+    for (name, value) in rules {
+        let _ = writeln!(s, "const {name}: f32 = {};", literal(value as f32));
     }
     s.push('\n');
     let (side, up, forward) = scene.camera.basis();
