@@ -213,8 +213,9 @@ pub use window::{Orbit, WINDOW_KEYS, WindowConfig, WindowError, WindowReport, di
 #[cfg(feature = "plot")]
 pub use quality::plot_pareto;
 pub use quality::{
-    CheckReport, ErrorReport, NodeFindings, ParetoPoint, REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, check, compare,
-    error_image, pareto_front, reference_settings, render_reference, settings_grid, shadow_psnr, sweep,
+    AMBIGUITY_TURN, CONFIRM_SPAN, CheckReport, ErrorReport, NodeFindings, ParetoPoint, REFERENCE_FIRST_STEPS,
+    REFERENCE_MAX_STEPS, ambiguous_pixels, check, compare, compare_resolved, confirmed_hits, error_image, pareto_front,
+    reference_settings, render_reference, settings_grid, shadow_psnr, sweep,
 };
 
 /// Re-exported so library users build vectors with the same type the API takes.

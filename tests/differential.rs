@@ -1,6 +1,7 @@
 //! The random-scene differential suite, a fixed set of seeds: random trees of every node kind and
 //! random cameras, the fast path with default settings against the f64 reference at 96×54. Pixels
-//! where the reference itself ran out of steps are not counted (it reports them).
+//! where the reference itself ran out of steps, or cannot decide, or stepped over a surface the
+//! fast path's hit confirms, are not counted (it reports them: `compare_resolved`).
 
 use octomarch::fuzzing::differential::{Mix, arbitrary_scene, differential, seed_bytes};
 
@@ -56,6 +57,41 @@ fn hard_random_scenes_stay_within_their_bounds() {
         r.len(),
         &r[..over_01]
     );
+}
+
+/// The reference says where it cannot decide: the pixel whose ray exactly grazes a sphere flips
+/// between hit and miss when the view turns by a thousandth of a pixel, so it is flagged; one
+/// looking at the sphere's middle and one at the sky are not.
+#[test]
+fn the_reference_flags_pixels_decided_below_its_resolution() {
+    use octomarch::{Camera, DVec3, Outputs, RenderOptions, Scene, ambiguous_pixels, render_reference, sphere};
+    let camera = Camera::look_at(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), 40.0);
+    let (w, h) = (32, 18);
+    let (graze, middle, sky) = (9 * w + 24, 9 * w + 16, 0);
+    let d = camera.rays(w as u32, h as u32).dir(24.0, 9.0);
+    let centre = DVec3::new(0.0, 0.0, -5.0);
+    let radius = (centre - d * centre.dot(d)).length();
+    let mut scene = Scene::new(sphere(radius).and_then(|s| s.translate(centre)).expect("a valid sphere"));
+    scene.camera = camera;
+    let opts = RenderOptions::new(w as u32, h as u32).with_outputs(Outputs::ALL);
+    let reference = render_reference(&scene, &opts);
+    assert!(reference.is_hit(middle) && !reference.is_hit(sky));
+    assert_eq!(ambiguous_pixels(&scene, &opts, &reference, &[sky, graze, middle]), vec![graze]);
+}
+
+/// A hit is confirmed where the f64 tree is inside near it on the pixel's ray: a hit on the
+/// sphere is, a made-up hit in the sky in front of it is not.
+#[test]
+fn hits_are_confirmed_only_where_the_ray_crosses_in_f64() {
+    use octomarch::{Camera, DVec3, Outputs, RenderOptions, Scene, confirmed_hits, render_reference, sphere};
+    let mut scene = Scene::new(sphere(1.0).and_then(|s| s.translate(DVec3::new(0.0, 0.0, -5.0))).expect("a sphere"));
+    scene.camera = Camera::look_at(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), 40.0);
+    let opts = RenderOptions::new(32, 18).with_outputs(Outputs::ALL);
+    let mut frame = render_reference(&scene, &opts);
+    let (middle, sky) = (9 * 32 + 16, 0);
+    assert!(frame.is_hit(middle) && !frame.is_hit(sky));
+    frame.depth[sky] = 3.0;
+    assert_eq!(confirmed_hits(&scene, &opts, &frame, &[sky, middle]), vec![middle]);
 }
 
 /// The `differential` fuzz target's first finding (3 bytes, after 4 538 scenes): a 5 cm sphere
@@ -175,11 +211,22 @@ fn fuzz_finding_a_twisted_surface_the_distance_only_touches() {
 
 /// The `differential` fuzz target's eighth finding (7 bytes, after about 3 600 scenes of a
 /// 10-minute run, 2026-12-17, final code): a bend of a plane's shell 2e-4 thick, minus a small
-/// sphere, seen along the sheet: 1.8 %. Thin sheets under warps seen at grazing angles are
-/// what the fuzz target still finds (see the README's random-scene section). Kept as a failing
-/// case: `cargo test --release --test differential -- --ignored`.
+/// sphere, seen along the sheet: 1.8 %. The rays cross the sheet at an angle under a bound
+/// about seven times loose (the distance falls 0.14 a unit along them), so the look into a
+/// probe's gap at its lowest point for a 1-Lipschitz distance landed far from the dip; the look
+/// now divides the gap in the ratio of its ends' distances, where such a dip lies (0.04 %).
 #[test]
-#[ignore = "known failure: a bent sheet 2e-4 thick seen at a grazing angle"]
 fn fuzz_finding_a_bent_thin_sheet() {
     octomarch::fuzzing::differential::differential_property(&[0x81, 0x5e, 0x64, 0x0a, 0x27, 0x1d, 0x54]);
+}
+
+/// The `differential` fuzz target's ninth finding (5 bytes, after about 11 800 inputs, three
+/// minutes into a 10-minute run, 2026-12-17, with the look above): 5 cm spheres under three bends and a twist,
+/// drawn out into filaments, 0.19 % (10 pixels over, after 3 the reference missed and 1 it
+/// cannot decide): rays the reference sees cross a filament, the fast path's probes step past
+/// it. Kept as a failing case: `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: filaments under three bends and a twist"]
+fn fuzz_finding_filaments_under_three_bends() {
+    octomarch::fuzzing::differential::differential_property(&[0x28, 0x97, 0x97, 0x97, 0x41]);
 }

@@ -4,7 +4,7 @@
 //! fuzz target explores further and shrinks a failure to a minimal scene.
 
 use super::{arbitrary_tree, float, vec};
-use crate::quality::{ErrorReport, compare, render_reference};
+use crate::quality::{ErrorReport, compare_resolved, render_reference};
 use crate::render::{Outputs, RenderOptions, render};
 use crate::scene::Scene;
 use crate::sdf::{self, simplify};
@@ -85,10 +85,11 @@ pub fn arbitrary_scene(u: &mut Unstructured, mix: Mix) -> Result<Scene> {
     Ok(scene)
 }
 
-/// The fast path (default settings, SIMD) against the f64 reference, at [`SIZE`].
+/// The fast path (default settings, SIMD) against the f64 reference, at [`SIZE`], pixels the
+/// reference cannot decide not counted ([`compare_resolved`]).
 pub fn differential(scene: &Scene) -> ErrorReport {
     let opts = RenderOptions::new(SIZE.0, SIZE.1).with_outputs(Outputs::ALL);
-    compare(&render(scene, &opts), &render_reference(scene, &opts))
+    compare_resolved(scene, &opts, &render(scene, &opts), &render_reference(scene, &opts))
 }
 
 /// The fuzzed property: a plain random scene's fast picture agrees with the reference on all
@@ -99,9 +100,11 @@ pub fn differential_property(data: &[u8]) {
     let e = differential(&scene);
     assert!(
         e.hit_mismatch_resolved <= 0.001,
-        "hit mismatch {:.3} % (reference unresolved on {} pixels) for {:?} seen from {:?}",
+        "hit mismatch {:.3} % (reference unresolved on {} pixels, ambiguous on {}, missed {}) for {:?} seen from {:?}",
         e.hit_mismatch_resolved * 100.0,
         e.reference_exhausted,
+        e.reference_ambiguous,
+        e.reference_missed,
         scene.sdf,
         scene.camera
     );

@@ -30,7 +30,7 @@ pub const PROBE_MAX: f64 = 4.0;
 /// is a crossing and nothing else.
 pub const CONVERGED: f64 = 0.125;
 
-/// With refinement on, a probe's gap gets one look at its lowest point; a look that misses within
+/// With refinement on, a probe's gap gets one look where a dip would lie; a look that misses within
 /// [`CONVERGED`] thresholds of a surface may have landed beside a narrow dip (a filament the ray
 /// grazes) and looks on into what is left of the gap. This many such further looks a ray may take
 /// in all: enough to find the dip, few enough that rays crawling along loose bounds, which leave
@@ -122,20 +122,28 @@ impl<T: Real> LaneState<T> {
         self.hit = self.hit & !fresh;
         self.exhausted = self.exhausted & !fresh;
         self.steps = T::select(fresh, zero, self.steps);
-        self.w = T::select(fresh, T::splat(m.omega), self.w);
         self.prev_d = T::select(fresh, zero, self.prev_d);
         self.prev_step = T::select(fresh, zero, self.prev_step);
         self.last_step = T::select(fresh, zero, self.last_step);
-        self.best_err = T::select(fresh, T::splat(f64::INFINITY), self.best_err);
-        self.best_t = T::select(fresh, t0, self.best_t);
-        self.probing = self.probing & !fresh;
-        self.probe_from = T::select(fresh, t0, self.probe_from);
-        self.reach = T::select(fresh, T::splat(PROBE), self.reach);
-        self.probe_d = T::select(fresh, zero, self.probe_d);
-        self.looking = self.looking & !fresh;
-        self.look_from = T::select(fresh, t0, self.look_from);
-        self.look_d = T::select(fresh, zero, self.look_d);
-        self.looks_left = T::select(fresh, T::splat(MORE_LOOKS), self.looks_left);
+        // The rest is state only some rules touch: where a rule is off its fields keep the
+        // values `new` gave them, whatever the lane's earlier rays did.
+        if m.omega > 1.0 {
+            self.w = T::select(fresh, T::splat(m.omega), self.w);
+        }
+        if m.step_cap == StepCap::Best {
+            self.best_err = T::select(fresh, T::splat(f64::INFINITY), self.best_err);
+            self.best_t = T::select(fresh, t0, self.best_t);
+        }
+        if m.refine {
+            self.probing = self.probing & !fresh;
+            self.probe_from = T::select(fresh, t0, self.probe_from);
+            self.reach = T::select(fresh, T::splat(PROBE), self.reach);
+            self.probe_d = T::select(fresh, zero, self.probe_d);
+            self.looking = self.looking & !fresh;
+            self.look_from = T::select(fresh, t0, self.look_from);
+            self.look_d = T::select(fresh, zero, self.look_d);
+            self.looks_left = T::select(fresh, T::splat(MORE_LOOKS), self.looks_left);
+        }
     }
 
     /// One step of every active lane, `d` being the distance at its current point. Without
@@ -184,7 +192,7 @@ impl<T: Real> LaneState<T> {
             let crossed = probed & close;
             // A probe outside whose unbounding sphere and its origin's leave a gap: something may
             // lie between (a sheet thinner than the probe's reach, a surface the distance only
-            // touches, the dip of a grazed filament), so the next point is the gap's lowest point.
+            // touches, the dip of a grazed filament), so the next point is where a dip would lie.
             let span = self.t - self.probe_from;
             let gap = probed & !crossed & (self.probe_d + d).lt(span);
             // A look that misses within ε/8 of a surface may have landed beside a dip: while the
@@ -200,10 +208,20 @@ impl<T: Real> LaneState<T> {
             self.probe_d = T::select(after, d, self.probe_d);
             let look_on = before | after;
             self.looks_left = T::select(look_on, self.looks_left - one, self.looks_left);
-            // The lowest point of the (part of the) gap between the safe point and its far end.
+            // Where the (part of the) gap between the safe point and its far end is crossed if
+            // the distance falls and rises there at one rate: a sheet the ray passes through
+            // reads |distance| times the sine of its angle, loose bounds a factor less again, so
+            // the dip lies where the gap divides in the ratio of its ends' distances. Kept to
+            // its middle half, so that looks on into a part of it close in on the dip instead
+            // of crowding at one end, and between the ends' unbounding spheres (what lies
+            // inside them is known to be empty).
             let (lo, d_lo) = (self.probe_from, self.probe_d);
             let (hi, d_hi) = (T::select(gap, self.t, self.look_from), T::select(gap, d, self.look_d));
-            let to_gap = (lo + hi + d_lo - d_hi) * T::splat(0.5) - self.t;
+            let sum = d_lo + d_hi;
+            let share = T::select(sum.gt(zero), d_lo / sum.max(T::splat(1e-30)), T::splat(0.5));
+            let share = share.max(T::splat(0.25)).min(T::splat(0.75));
+            let dip = (lo + (hi - lo) * share).max(lo + d_lo).min(hi - d_hi);
+            let to_gap = dip - self.t;
             // Every other point, a probe that stayed outside included, is an ordinary one.
             let plain = ok & !looked & !crossed & !gap;
             let converged = plain & close;

@@ -1,7 +1,8 @@
 //! Error of a frame against the reference frame.
 
-use super::reference::REFERENCE_MAX_STEPS;
-use crate::render::Frame;
+use super::reference::{REFERENCE_MAX_STEPS, ambiguous_pixels, confirmed_hits};
+use crate::render::{Frame, RenderOptions};
+use crate::scene::Scene;
 
 /// How far a frame is from the reference.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -18,7 +19,15 @@ pub struct ErrorReport {
     /// Pixels whose reference ray reached the reference's own step cap: where the reference is
     /// unsure (shown yellow in the error picture).
     pub reference_exhausted: u64,
-    /// Hit mismatch over the pixels the reference resolved (not counting `reference_exhausted`).
+    /// Pixels where the frames disagree and the reference's own outcome changes within a
+    /// thousandth of a pixel ([`ambiguous_pixels`]); counted by [`compare_resolved`] only.
+    pub reference_ambiguous: u64,
+    /// Pixels the reference misses where the frame's hit is a crossing of the f64 tree
+    /// ([`confirmed_hits`]): surfaces the reference stepped over. Counted by
+    /// [`compare_resolved`] only.
+    pub reference_missed: u64,
+    /// Hit mismatch over the pixels the reference resolved (not counting `reference_exhausted`,
+    /// `reference_ambiguous` nor `reference_missed`).
     pub hit_mismatch_resolved: f64,
 }
 
@@ -63,8 +72,31 @@ pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
         psnr_db: if mse == 0.0 { f64::INFINITY } else { 10.0 * (255.0 * 255.0 / mse).log10() },
         max_abs_err: max as f64 / 255.0,
         reference_exhausted: unsure,
+        reference_ambiguous: 0,
+        reference_missed: 0,
         hit_mismatch_resolved: (mismatch - unsure_mismatch) as f64 / (n as u64 - unsure).max(1) as f64,
     }
+}
+
+/// [`compare`] for `test`, a frame of `scene`, where the pixels on which the frames disagree
+/// are checked once more: where the frame's hit is a crossing of the f64 tree the reference
+/// stepped over ([`confirmed_hits`], `reference_missed`), and where the reference's own outcome
+/// changes within a thousandth of a pixel ([`ambiguous_pixels`], `reference_ambiguous`), the
+/// pixel is not counted as an error. Renders four more reference frames, and only where some
+/// other resolved pixel disagrees.
+pub fn compare_resolved(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &Frame) -> ErrorReport {
+    let mut e = compare(test, reference);
+    let n = test.depth.len();
+    let mut disagree: Vec<usize> =
+        (0..n).filter(|&i| !reference_unsure(reference, i) && test.is_hit(i) != reference.is_hit(i)).collect();
+    let missed = confirmed_hits(scene, opts, test, &disagree);
+    disagree.retain(|i| !missed.contains(i));
+    let ambiguous = ambiguous_pixels(scene, opts, reference, &disagree);
+    e.reference_missed = missed.len() as u64;
+    e.reference_ambiguous = ambiguous.len() as u64;
+    let resolved = n as u64 - e.reference_exhausted - e.reference_missed - e.reference_ambiguous;
+    e.hit_mismatch_resolved = (disagree.len() - ambiguous.len()) as f64 / resolved.max(1) as f64;
+    e
 }
 
 /// Whether the reference's ray at pixel `i` ran to the reference's step cap.

@@ -10,9 +10,12 @@ mod plot;
 mod reference;
 
 pub use check::{CheckReport, NodeFindings, check};
-pub use metrics::{ErrorReport, compare, error_image};
+pub use metrics::{ErrorReport, compare, compare_resolved, error_image};
 pub use pareto::{ParetoPoint, pareto_front, settings_grid, sweep};
 pub use penumbra::shadow_psnr;
 #[cfg(feature = "plot")]
 pub use plot::plot_pareto;
-pub use reference::{REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, reference_settings, render_reference};
+pub use reference::{
+    AMBIGUITY_TURN, CONFIRM_SPAN, REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, ambiguous_pixels, confirmed_hits,
+    reference_settings, render_reference,
+};

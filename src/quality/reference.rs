@@ -3,6 +3,8 @@
 //! reach the cap march on, from the start, with three times the steps; those still marching
 //! then are reported as unresolved.
 
+use crate::camera::Camera;
+use crate::lanes::V3;
 use crate::march::{EpsilonMode, MarchSettings, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::{Scene, Settings};
@@ -55,6 +57,63 @@ pub fn render_reference(scene: &Scene, opts: &RenderOptions) -> Frame {
     }
     frame.stats.ms = start.elapsed().as_secs_f64() * 1e3;
     frame
+}
+
+/// How far, in pixels, the view is turned to find where the reference cannot decide: its own hit
+/// threshold, a thousandth of a pixel.
+pub const AMBIGUITY_TURN: f64 = 1e-3;
+
+/// Of the pixels `asked`, those whose reference outcome (hit or miss) changes when the view is
+/// turned by [`AMBIGUITY_TURN`] of a pixel left, right, up or down: a ray that crosses a sheet by
+/// less than that, or passes a rim closer than that, is decided below the reference's own
+/// resolution, and its answer there is not ground truth. Four more reference frames, so callers
+/// ask only for pixels where it matters (see [`compare_resolved`](super::compare_resolved)).
+pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, reference: &Frame, asked: &[usize]) -> Vec<usize> {
+    if asked.is_empty() {
+        return Vec::new();
+    }
+    let c = &scene.camera;
+    let (side, up, forward) = c.basis();
+    let turn = (AMBIGUITY_TURN * c.rays(opts.width, opts.height).pixel_angle).tan();
+    let mut flips = vec![false; asked.len()];
+    for axis in [side, -side, up, -up] {
+        let mut turned = scene.clone();
+        turned.camera = Camera { target: c.eye + forward + axis * turn, ..*c };
+        let frame = render_reference(&turned, opts);
+        for (flip, &i) in flips.iter_mut().zip(asked) {
+            *flip |= frame.is_hit(i) != reference.is_hit(i);
+        }
+    }
+    asked.iter().zip(flips).filter(|(_, f)| *f).map(|(&i, _)| i).collect()
+}
+
+/// How far around a hit, in f32 spacings of its distance along the ray, [`confirmed_hits`]
+/// looks for the inside.
+pub const CONFIRM_SPAN: i32 = 64;
+
+/// Of the pixels `asked`, those where `test` hits and the f64 tree is inside (negative) at some
+/// point of the pixel's ray within [`CONFIRM_SPAN`] f32 spacings of the hit: a surface the ray
+/// really crosses, even where the reference's probes stepped over it (a pocket shorter than their
+/// reach, far out under warps). A hit that f32 rounding alone makes is not confirmed.
+pub fn confirmed_hits(scene: &Scene, opts: &RenderOptions, test: &Frame, asked: &[usize]) -> Vec<usize> {
+    let hits: Vec<usize> = asked.iter().copied().filter(|&i| test.is_hit(i)).collect();
+    if hits.is_empty() {
+        return Vec::new();
+    }
+    let p = Prepared::<f64>::new(scene);
+    let rays = scene.camera.rays(opts.width, opts.height);
+    let width = opts.width as usize;
+    let eye = rays.eye - p.origin;
+    let inside = |i: usize| {
+        let dir = rays.dir((i % width) as f64, (i / width) as f64);
+        let t = test.depth[i] as f64;
+        let spacing = (test.depth[i].next_up() - test.depth[i]) as f64;
+        (-CONFIRM_SPAN..=CONFIRM_SPAN).any(|k| {
+            let q = eye + dir * (t + k as f64 * spacing);
+            (p.dist)(&V3::new(q.x, q.y, q.z)) < 0.0
+        })
+    };
+    hits.into_iter().filter(|&i| inside(i)).collect()
 }
 
 /// One reference render of `scene` with `max_steps`.

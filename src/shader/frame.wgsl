@@ -159,7 +159,13 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 }
                 let hi: f32 = select(look_from, t, gap);
                 let d_hi: f32 = select(look_d, d, gap);
-                let to_gap: f32 = (probe_from + hi + probe_d - d_hi) * 0.5 - t;
+                // Where the gap is crossed if the distance falls and rises at one rate (the CPU's
+                // march says why): it divides in the ratio of its ends' distances, kept to its
+                // middle half and between the ends' unbounding spheres.
+                let sum: f32 = probe_d + d_hi;
+                let share: f32 = clamp(select(0.5, probe_d / max(sum, 1e-30), sum > 0.0), 0.25, 0.75);
+                let dip: f32 = min(max(probe_from + (hi - probe_from) * share, probe_from + probe_d), hi - d_hi);
+                let to_gap: f32 = dip - t;
                 let plain: bool = ok && !looked && !crossed && !gap;
                 let converged: bool = plain && close;
                 h = look_hit || crossed || converged;

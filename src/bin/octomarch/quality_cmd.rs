@@ -5,8 +5,8 @@ use crate::args::{CheckArgs, ErrorArgs, ParetoArgs, check_time, parse_size, pool
 use crate::load_scene;
 use crate::render_cmd::write_png;
 use octomarch::{
-    Outputs, RenderOptions, SettingValue, Settings, compare, error_image, plot_pareto, render, render_reference,
-    settings_grid, shadow_psnr, sweep,
+    Outputs, RenderOptions, SettingValue, Settings, compare_resolved, error_image, plot_pareto, render,
+    render_reference, settings_grid, shadow_psnr, sweep,
 };
 use serde_json::json;
 use std::time::Instant;
@@ -40,7 +40,7 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
     // Soft shadows on their own, against the penumbra over the continuous ray.
     let shadows = all.install(|| shadow_psnr(&scene, &opts));
     spin.finish_and_clear();
-    let e = compare(&frame, &reference);
+    let e = all.install(|| compare_resolved(&scene, &opts, &frame, &reference));
     if let Some(out) = &a.output {
         let mut img = frame.clone();
         img.rgba = error_image(&frame, &reference);
@@ -52,17 +52,21 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
             "hit_mismatch": e.hit_mismatch, "depth_rel_rmse": e.depth_rel_rmse, "psnr_db": db(e.psnr_db),
             "max_abs_err": e.max_abs_err, "ms": ms, "reference_ms": reference.stats.ms,
             "steps_per_ray": frame.stats.steps_per_ray(), "nan_pixels": frame.stats.nan_pixels,
-            "reference_exhausted": e.reference_exhausted, "hit_mismatch_resolved": e.hit_mismatch_resolved,
+            "reference_exhausted": e.reference_exhausted, "reference_ambiguous": e.reference_ambiguous,
+            "reference_missed": e.reference_missed,
+            "hit_mismatch_resolved": e.hit_mismatch_resolved,
             "shadow_psnr_db": shadows.map(db),
         });
         println!("{v}");
     }
     let shadow_note = shadows.map_or(String::new(), |s| format!(", shadows {s:.1} dB"));
     eprintln!(
-        "{} at t={t}: hit mismatch {:.4} % ({} pixels the reference left unresolved), depth rel. RMSE {:.2e}, PSNR {:.1} dB{shadow_note}, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
+        "{} at t={t}: hit mismatch {:.4} % ({} pixels the reference left unresolved, {} it cannot decide, {} it missed), depth rel. RMSE {:.2e}, PSNR {:.1} dB{shadow_note}, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
         a.scene.scene,
         e.hit_mismatch * 100.0,
         e.reference_exhausted,
+        e.reference_ambiguous,
+        e.reference_missed,
         e.depth_rel_rmse,
         e.psnr_db,
         e.max_abs_err,
