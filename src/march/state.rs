@@ -155,7 +155,9 @@ impl<T: Real> LaneState<T> {
     ///
     /// Where the bound can be loose ([`MarchParams::loose_bound`]) a distance below
     /// [`CONVERGED`] thresholds is not a hit by itself: only a crossing is.
-    #[inline]
+    // Always inlined: called out of line (LLVM's choice once the look's share made it larger)
+    // the lane state goes through memory every step; Part 6 at 1080p measured 0.79-0.90x.
+    #[inline(always)]
     pub fn step(&mut self, d: T, m: &MarchParams<T>) {
         let (zero, one) = (T::zero(), T::one());
         let active = self.active;
