@@ -90,7 +90,9 @@ pub fn compare_resolved(scene: &Scene, opts: &RenderOptions, test: &Frame, refer
     let mut disagree: Vec<usize> =
         (0..n).filter(|&i| !reference_unsure(reference, i) && test.is_hit(i) != reference.is_hit(i)).collect();
     let missed = confirmed_hits(scene, opts, test, &disagree);
-    disagree.retain(|i| !missed.contains(i));
+    // `missed` is a subsequence of `disagree`: one pass takes it out.
+    let mut rest = missed.iter().peekable();
+    disagree.retain(|i| rest.next_if_eq(&i).is_none());
     let ambiguous = ambiguous_pixels(scene, opts, reference, &disagree);
     e.reference_missed = missed.len() as u64;
     e.reference_ambiguous = ambiguous.len() as u64;
