@@ -76,7 +76,45 @@ fn the_reference_flags_pixels_decided_below_its_resolution() {
     let opts = RenderOptions::new(w as u32, h as u32).with_outputs(Outputs::ALL);
     let reference = render_reference(&scene, &opts);
     assert!(reference.is_hit(middle) && !reference.is_hit(sky));
-    assert_eq!(ambiguous_pixels(&scene, &opts, &reference, &[sky, graze, middle]), vec![graze]);
+    assert_eq!(ambiguous_pixels(&scene, &opts, &reference, &reference, &[sky, graze, middle]), vec![graze]);
+}
+
+/// The reference's checks excuse only what lies below its resolution: a fast frame marched with
+/// three steps from the eye (no bounds or cone pre-pass to start them closer: misses on the
+/// sphere and the floor), or with a hit threshold of half a pixel and no refinement (phantom hits
+/// around the sphere's silhouette and at the horizon), is wrong by far more than a thousandth of
+/// a pixel, and nearly all of its mismatched pixels stay errors.
+#[test]
+fn real_errors_are_not_excused_as_unresolved() {
+    use octomarch::{Camera, DVec3, Outputs, RenderOptions, Scene, StepCap, compare_resolved, plane, render};
+    use octomarch::{EpsilonMode, render_reference, sphere};
+    let ball = sphere(1.0).and_then(|s| s.translate(DVec3::new(0.0, 0.0, -5.0))).expect("a sphere");
+    let floor = plane(DVec3::Y, -1.0).expect("a floor");
+    let mut scene = Scene::new(ball.union(&floor));
+    scene.camera = Camera::look_at(DVec3::ZERO, DVec3::new(0.0, -0.3, -1.0), 50.0);
+    let opts = RenderOptions::new(64, 36).with_outputs(Outputs::ALL);
+    let reference = render_reference(&scene, &opts);
+    let mut starved = scene.clone();
+    starved.march.max_steps = 3;
+    starved.march.cone = false;
+    starved.march.bounds = false;
+    starved.march.step_cap = StepCap::Miss;
+    let mut coarse = scene.clone();
+    coarse.march.epsilon = 0.5;
+    coarse.march.epsilon_mode = EpsilonMode::Pixel;
+    coarse.march.refine = false;
+    for (name, wrong) in [("three steps", starved), ("half-pixel threshold", coarse)] {
+        let e = compare_resolved(&scene, &opts, &render(&wrong, &opts), &reference);
+        assert!(e.hit_mismatch > 0.01, "{name}: only {:.2} % wrong", e.hit_mismatch * 100.0);
+        assert!(
+            e.hit_mismatch_resolved >= 0.9 * e.hit_mismatch,
+            "{name}: {:.2} % wrong, {:.2} % after {} ambiguous and {} reference-missed pixels",
+            e.hit_mismatch * 100.0,
+            e.hit_mismatch_resolved * 100.0,
+            e.reference_ambiguous,
+            e.reference_missed
+        );
+    }
 }
 
 /// A hit is confirmed where the f64 tree is inside near it on the pixel's ray: a hit on the
@@ -221,12 +259,14 @@ fn fuzz_finding_a_bent_thin_sheet() {
 }
 
 /// The `differential` fuzz target's ninth finding (5 bytes, after about 11 800 inputs, three
-/// minutes into a 10-minute run, 2026-12-17, with the look above): 5 cm spheres under three bends and a twist,
-/// drawn out into filaments, 0.19 % (10 pixels over, after 3 the reference missed and 1 it
-/// cannot decide): rays the reference sees cross a filament, the fast path's probes step past
-/// it. Kept as a failing case: `cargo test --release --test differential -- --ignored`.
+/// minutes into a 10-minute run, 2026-12-17, with the look above): 5 cm spheres under three bends
+/// and a twist, drawn out into filaments, 0.19 % (10 pixels over, after 3 the reference missed and
+/// 1 it cannot decide by turning the ray): rays the reference sees cross a filament, the fast
+/// path's probes step past it. Those rays meet the filaments closer than a thousandth of a pixel
+/// to their surface: with the surface moved by that much inwards or outwards the reference's own
+/// answer changes on all 11 pixels left (96×54), so they are decided below its resolution
+/// (`ambiguous_pixels`), and none is left.
 #[test]
-#[ignore = "known failure: filaments under three bends and a twist"]
 fn fuzz_finding_filaments_under_three_bends() {
     octomarch::fuzzing::differential::differential_property(&[0x28, 0x97, 0x97, 0x97, 0x41]);
 }

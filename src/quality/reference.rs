@@ -3,7 +3,9 @@
 //! reach the cap march on, from the start, with three times the steps; those still marching
 //! then are reported as unresolved.
 
-use crate::camera::Camera;
+use crate::sdf::{Node, Sdf};
+use glam::DVec3;
+use rayon::prelude::*;
 use crate::lanes::V3;
 use crate::march::{EpsilonMode, MarchSettings, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
@@ -59,32 +61,74 @@ pub fn render_reference(scene: &Scene, opts: &RenderOptions) -> Frame {
     frame
 }
 
-/// How far, in pixels, the view is turned to find where the reference cannot decide: its own hit
-/// threshold, a thousandth of a pixel.
+/// How far, in pixels, the reference's answer is moved to find where it cannot decide: its own
+/// hit threshold, a thousandth of a pixel.
 pub const AMBIGUITY_TURN: f64 = 1e-3;
 
-/// Of the pixels `asked`, those whose reference outcome (hit or miss) changes when the view is
-/// turned by [`AMBIGUITY_TURN`] of a pixel left, right, up or down: a ray that crosses a sheet by
-/// less than that, or passes a rim closer than that, is decided below the reference's own
-/// resolution, and its answer there is not ground truth. Four more reference frames, so callers
-/// ask only for pixels where it matters (see [`compare_resolved`](super::compare_resolved)).
-pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, reference: &Frame, asked: &[usize]) -> Vec<usize> {
-    if asked.is_empty() {
-        return Vec::new();
-    }
-    let c = &scene.camera;
-    let (side, up, forward) = c.basis();
-    let turn = (AMBIGUITY_TURN * c.rays(opts.width, opts.height).pixel_angle).tan();
-    let mut flips = vec![false; asked.len()];
-    for axis in [side, -side, up, -up] {
-        let mut turned = scene.clone();
-        turned.camera = Camera { target: c.eye + forward + axis * turn, ..*c };
-        let frame = render_reference(&turned, opts);
-        for (flip, &i) in flips.iter_mut().zip(asked) {
-            *flip |= frame.is_hit(i) != reference.is_hit(i);
-        }
-    }
+/// Of the pixels `asked`, those whose reference outcome (hit or miss) changes when the pixel's ray
+/// is turned by [`AMBIGUITY_TURN`] of a pixel left, right, up or down, or when the surface is
+/// moved by that much of the pixel's footprint (at the depth where `test` or the reference hits)
+/// outwards or inwards: a ray that crosses a sheet or a pocket by less than that, or passes a rim
+/// closer than that, is decided below the reference's own resolution, and its answer there is not
+/// ground truth. Six one-ray reference marches a pixel, so callers ask only for pixels where it
+/// matters (see [`compare_resolved`](super::compare_resolved)).
+pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &Frame, asked: &[usize]) -> Vec<usize> {
+    let rays = scene.camera.rays(opts.width, opts.height);
+    let (side, up, _) = scene.camera.basis();
+    let turn = (AMBIGUITY_TURN * rays.pixel_angle).tan();
+    let width = opts.width as usize;
+    let one_ray = one_ray_scene(scene, rays.pixel_angle);
+    let flips: Vec<bool> = asked
+        .par_iter()
+        .map_init(
+            || one_ray_reference(&one_ray),
+            |p, &i| {
+                let dir = rays.dir((i % width) as f64, (i / width) as f64);
+                let hit = reference.is_hit(i);
+                let depth = if hit { reference.depth[i] } else { test.depth.get(i).copied().unwrap_or(f32::NAN) };
+                let turned = [side, -side, up, -up].iter().any(|&a| reference_ray_hits(p, &one_ray, dir + a * turn) != hit);
+                let shift = AMBIGUITY_TURN * rays.pixel_angle * depth as f64;
+                let moved = shift.is_finite()
+                    && [shift, -shift].iter().any(|&r| {
+                        let grown = Scene { sdf: Sdf::new(Node::Round { child: one_ray.sdf.clone(), r }), ..one_ray.clone() };
+                        reference_ray_hits(&mut one_ray_reference(&grown), &grown, dir) != hit
+                    });
+                turned || moved
+            },
+        )
+        .collect();
     asked.iter().zip(flips).filter(|(_, f)| *f).map(|(&i, _)| i).collect()
+}
+
+/// `scene` set up for one-ray reference renders ([`reference_ray_hits`]): the reference's settings
+/// at its final step cap (a ray under the first cap ends as it does in the first pass), and a
+/// field of view that gives the single pixel the footprint `pixel_angle`, so ε is the frame's.
+fn one_ray_scene(scene: &Scene, pixel_angle: f64) -> Scene {
+    let mut s = scene.clone();
+    let mut settings = reference_settings(&scene.march);
+    settings.march.max_steps = REFERENCE_MAX_STEPS;
+    s.set_settings(settings);
+    s.camera.fov_y = (2.0 * (0.5 * pixel_angle).atan()).to_degrees();
+    s
+}
+
+/// The reference's compiled tree for a [`one_ray_scene`].
+fn one_ray_reference(scene: &Scene) -> Prepared<f64> {
+    let mut p = Prepared::<f64>::new(scene);
+    p.bisect = 48;
+    p.cull = false;
+    p
+}
+
+/// Whether the reference's ray from `scene`'s eye along `dir` hits (`p` prepared from `scene`;
+/// only its camera is changed).
+fn reference_ray_hits(p: &mut Prepared<f64>, scene: &Scene, dir: DVec3) -> bool {
+    let mut s = scene.clone();
+    s.camera.target = s.camera.eye + dir;
+    p.update(&s);
+    let mut frame = Frame::new(1, 1);
+    p.render_into(&RenderOptions::new(1, 1).with_outputs(Outputs::ALL), &mut frame);
+    frame.is_hit(0)
 }
 
 /// How far around a hit, in f32 spacings of its distance along the ray, [`confirmed_hits`]
