@@ -84,6 +84,33 @@ pub(crate) struct LaneState<T: Real> {
     looks_left: T,
 }
 
+/// What a step's probes and looks found, lane by lane ([`LaneState::resolve_gap`]).
+#[derive(Clone, Copy)]
+struct GapEnds<T: Real> {
+    /// Lanes that stood at a look.
+    looked: T::Mask,
+    /// Looks that found the surface, and those that did not.
+    look_hit: T::Mask,
+    look_miss: T::Mask,
+    /// Probes that landed inside: crossings.
+    crossed: T::Mask,
+    /// Probes that stayed outside and leave a gap to look into.
+    gap: T::Mask,
+    /// Looks that look on into the rest of their gap.
+    look_on: T::Mask,
+    /// The step to the next look, where one is taken.
+    to_gap: T,
+}
+
+impl<T: Real> GapEnds<T> {
+    /// No lane at a probe or a look.
+    #[inline(always)]
+    fn none() -> Self {
+        let no = T::mask_splat(false);
+        GapEnds { looked: no, look_hit: no, look_miss: no, crossed: no, gap: no, look_on: no, to_gap: T::zero() }
+    }
+}
+
 impl<T: Real> LaneState<T> {
     /// Rays starting at `t0` in the lanes of `active` that have a non-empty interval.
     #[inline]
@@ -185,68 +212,14 @@ impl<T: Real> LaneState<T> {
             // happens in f32 and hardly in f64.
             let near = d.lt(eps * T::splat(CONVERGED));
             let close = ok & if m.loose_bound { d.lt(zero) } else { near };
-            let (probed, looked) = (ok & self.probing, ok & self.looking);
-            // A look that finds the surface is a hit there.
-            let look_hit = looked & close;
-            let look_miss = looked & !close;
-            // A probe inside (or all but on) the surface: a crossing, the hit is where it was
-            // taken from.
-            let crossed = probed & close;
-            // A probe outside whose unbounding sphere and its origin's leave a gap: something may
-            // lie between (a sheet thinner than the probe's reach, a surface the distance only
-            // touches, the dip of a grazed filament), so the next point is where a dip would lie.
-            let span = self.t - self.probe_from;
-            let gap = probed & !crossed & (self.probe_d + d).lt(span);
-            // A look that misses within ε/8 of a surface may have landed beside a dip: while the
-            // ray has looks left, it looks on into the part of the gap before the look if that is
-            // still open (the part after it is given up), else into the part after it, the look
-            // becoming the safe point. Otherwise it goes back to the probe and marches on.
-            let more = look_miss & self.looks_left.gt(zero) & near;
-            let before = more & (self.probe_d + d).lt(span);
-            let after = more & !before & (d + self.look_d).lt(self.look_from - self.t);
-            self.look_from = T::select(before, self.t, self.look_from);
-            self.look_d = T::select(before, d, self.look_d);
-            self.probe_from = T::select(after, self.t, self.probe_from);
-            self.probe_d = T::select(after, d, self.probe_d);
-            let look_on = before | after;
-            self.looks_left = T::select(look_on, self.looks_left - one, self.looks_left);
-            // Where the (part of the) gap between the safe point and its far end is crossed if
-            // the distance falls and rises there at one rate: a sheet the ray passes through
-            // reads |distance| times the sine of its angle, loose bounds a factor less again, so
-            // the dip lies where the gap divides in the ratio of its ends' distances. Kept to
-            // its middle half, so that looks on into a part of it close in on the dip instead
-            // of crowding at one end, and between the ends' unbounding spheres (what lies
-            // inside them is known to be empty).
-            let (lo, d_lo) = (self.probe_from, self.probe_d);
-            let (hi, d_hi) = (T::select(gap, self.t, self.look_from), T::select(gap, d, self.look_d));
-            let sum = d_lo + d_hi;
-            let share = T::select(sum.gt(zero), d_lo / sum.max(T::splat(1e-30)), T::splat(0.5));
-            let share = share.max(T::splat(0.25)).min(T::splat(0.75));
-            let dip = (lo + (hi - lo) * share).max(lo + d_lo).min(hi - d_hi);
-            let to_gap = dip - self.t;
-            // Every other point, a probe that stayed outside included, is an ordinary one.
-            let plain = ok & !looked & !crossed & !gap;
-            let converged = plain & close;
-            let h = look_hit | crossed | converged;
-            self.t = T::select(crossed, self.probe_from, self.t);
-            let probe = plain & !converged & d.lt(eps);
-            let back = self.look_from - self.t;
-            let into_gap = gap | look_on;
-            self.looking = into_gap;
-            self.look_from = T::select(gap, self.t, self.look_from);
-            self.look_d = T::select(gap, d, self.look_d);
-            self.probing = probe;
-            self.probe_from = T::select(probe, self.t, self.probe_from);
-            self.probe_d = T::select(probe, d, self.probe_d);
-            let aside = probe | gap | look_miss;
-            let step = T::select(
-                into_gap,
-                to_gap,
-                T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)),
-            );
-            let doubled = (self.reach + self.reach).min(T::splat(PROBE_MAX));
-            self.reach = T::select(probe, doubled, T::select(gap | look_miss, self.reach, T::splat(PROBE)));
-            (h, step, aside)
+            // Most steps no lane stands at a probe or a look: those take the ordinary rules
+            // alone, with the probe and look masks known false (the selects fold away).
+            if T::any(ok & (self.probing | self.looking)) {
+                let ends = self.resolve_gap(d, ok, close, near);
+                self.refined_step(d, ok, close, eps, ends)
+            } else {
+                self.refined_step(d, ok, close, eps, GapEnds::none())
+            }
         } else {
             (ok & d.lt(eps), self.w * d, T::mask_splat(false))
         };
@@ -258,6 +231,81 @@ impl<T: Real> LaneState<T> {
         self.last_step = T::select(ok & step.gt(zero), step, self.last_step);
         self.t = T::select(ok, self.t + step, self.t);
         self.active = active & !h & !(ok & self.t.ge(self.t1));
+    }
+
+    /// The probes and looks of this step (lanes of `ok` standing at one): which found the
+    /// surface, which leave a gap to look into and where, which look on. Updates the probe's and
+    /// the look's ends and the looks left.
+    #[inline(always)]
+    fn resolve_gap(&mut self, d: T, ok: T::Mask, close: T::Mask, near: T::Mask) -> GapEnds<T> {
+        let zero = T::zero();
+        let (probed, looked) = (ok & self.probing, ok & self.looking);
+        // A look that finds the surface is a hit there.
+        let look_hit = looked & close;
+        let look_miss = looked & !close;
+        // A probe inside (or all but on) the surface: a crossing, the hit is where it was taken
+        // from.
+        let crossed = probed & close;
+        // A probe outside whose unbounding sphere and its origin's leave a gap: something may lie
+        // between (a sheet thinner than the probe's reach, a surface the distance only touches,
+        // the dip of a grazed filament), so the next point is where a dip would lie.
+        let span = self.t - self.probe_from;
+        let gap = probed & !crossed & (self.probe_d + d).lt(span);
+        // A look that misses within ε/8 of a surface may have landed beside a dip: while the ray
+        // has looks left, it looks on into the part of the gap before the look if that is still
+        // open (the part after it is given up), else into the part after it, the look becoming
+        // the safe point. Otherwise it goes back to the probe and marches on.
+        let more = look_miss & self.looks_left.gt(zero) & near;
+        let before = more & (self.probe_d + d).lt(span);
+        let after = more & !before & (d + self.look_d).lt(self.look_from - self.t);
+        self.look_from = T::select(before, self.t, self.look_from);
+        self.look_d = T::select(before, d, self.look_d);
+        self.probe_from = T::select(after, self.t, self.probe_from);
+        self.probe_d = T::select(after, d, self.probe_d);
+        let look_on = before | after;
+        self.looks_left = T::select(look_on, self.looks_left - T::one(), self.looks_left);
+        // Where the (part of the) gap between the safe point and its far end is crossed if the
+        // distance falls and rises there at one rate: a sheet the ray passes through reads
+        // |distance| times the sine of its angle, loose bounds a factor less again, so the dip
+        // lies where the gap divides in the ratio of its ends' distances. Kept to its middle
+        // half, so that looks on into a part of it close in on the dip instead of crowding at
+        // one end, and between the ends' unbounding spheres (what lies inside them is known to
+        // be empty).
+        let (lo, d_lo) = (self.probe_from, self.probe_d);
+        let (hi, d_hi) = (T::select(gap, self.t, self.look_from), T::select(gap, d, self.look_d));
+        let sum = d_lo + d_hi;
+        let share = T::select(sum.gt(zero), d_lo / sum.max(T::splat(1e-30)), T::splat(0.5));
+        let share = share.max(T::splat(0.25)).min(T::splat(0.75));
+        let dip = (lo + (hi - lo) * share).max(lo + d_lo).min(hi - d_hi);
+        GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, to_gap: dip - self.t }
+    }
+
+    /// The rest of a refined step for the lanes of `ok`, after their probes and looks (`ends`):
+    /// hits, the next probes, and the step of every lane. Returns the hits, the steps, and the
+    /// lanes whose step is a probe or a look (not an over-relaxed step).
+    #[inline(always)]
+    fn refined_step(&mut self, d: T, ok: T::Mask, close: T::Mask, eps: T, ends: GapEnds<T>) -> (T::Mask, T, T::Mask) {
+        let GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, to_gap } = ends;
+        // Every other point, a probe that stayed outside included, is an ordinary one.
+        let plain = ok & !looked & !crossed & !gap;
+        let converged = plain & close;
+        let h = look_hit | crossed | converged;
+        self.t = T::select(crossed, self.probe_from, self.t);
+        let probe = plain & !converged & d.lt(eps);
+        let back = self.look_from - self.t;
+        let into_gap = gap | look_on;
+        self.looking = into_gap;
+        self.look_from = T::select(gap, self.t, self.look_from);
+        self.look_d = T::select(gap, d, self.look_d);
+        self.probing = probe;
+        self.probe_from = T::select(probe, self.t, self.probe_from);
+        self.probe_d = T::select(probe, d, self.probe_d);
+        let aside = probe | gap | look_miss;
+        let step =
+            T::select(into_gap, to_gap, T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)));
+        let doubled = (self.reach + self.reach).min(T::splat(PROBE_MAX));
+        self.reach = T::select(probe, doubled, T::select(gap | look_miss, self.reach, T::splat(PROBE)));
+        (h, step, aside)
     }
 
     /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet

@@ -183,9 +183,7 @@ pub(super) fn level(s: &Sdf, l: f64) -> Aabb {
             }
             b
         }
-        // A negative r (an erosion: only the reference's resolution check builds one) keeps the
-        // child's box, which holds the smaller shape; the primitives' boxes assume l ≥ 0.
-        Node::Round { child, r } => level(child, l + r.max(0.0)),
+        Node::Round { child, r } => level(child, l + r),
         Node::Shell { child, thickness } => level(child, l + thickness),
         Node::Twist { .. } | Node::Bend { .. } if l > 0.0 => {
             // The compiled warp is at least the distance to its ring (`WarpRing`), which lies

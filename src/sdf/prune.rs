@@ -81,7 +81,7 @@ pub fn prune_box(s: &Sdf) -> Option<PruneBox> {
             }
             b
         }
-        Node::Round { child, r } => prune_box(child)?.grown(r.max(0.0)),
+        Node::Round { child, r } => prune_box(child)?.grown(*r),
         Node::Shell { child, thickness } => prune_box(child)?.grown(*thickness),
         Node::Material { child, .. } => prune_box(child)?,
         Node::Repeat { .. } | Node::Twist { .. } | Node::Bend { .. } => return None,
