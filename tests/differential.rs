@@ -76,7 +76,7 @@ fn the_reference_flags_pixels_decided_below_its_resolution() {
     let opts = RenderOptions::new(w as u32, h as u32).with_outputs(Outputs::ALL);
     let reference = render_reference(&scene, &opts);
     assert!(reference.is_hit(middle) && !reference.is_hit(sky));
-    assert_eq!(ambiguous_pixels(&scene, &opts, &reference, &reference, &[sky, graze, middle]), vec![graze]);
+    assert_eq!(ambiguous_pixels(&scene, &opts, &reference, &[sky, graze, middle]), vec![graze]);
 }
 
 /// The reference's checks excuse only what lies below its resolution: a fast frame marched with
@@ -115,6 +115,28 @@ fn real_errors_are_not_excused_as_unresolved() {
             e.reference_missed
         );
     }
+}
+
+/// A sheet thinner than a thousandth of the pixel footprint, seen face-on, is no ambiguity: every
+/// ray near the pixel's crosses it, so a frame that misses it is wrong everywhere it is (moving
+/// the surface by a thousandth of the footprint instead of turning the ray would erase the sheet
+/// and excuse all of them).
+#[test]
+fn a_thin_sheet_seen_face_on_is_not_excused() {
+    use octomarch::{Camera, DVec3, Outputs, RenderOptions, Scene, compare_resolved, plane, render_reference};
+    let sheet = plane(DVec3::Z, -20.0).and_then(|p| p.shell(1e-4)).expect("a sheet 2e-4 thick");
+    let mut scene = Scene::new(sheet);
+    scene.camera = Camera::look_at(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), 40.0);
+    let opts = RenderOptions::new(32, 18).with_outputs(Outputs::ALL);
+    let reference = render_reference(&scene, &opts);
+    let footprint = scene.camera.rays(32, 18).pixel_angle * 20.0;
+    assert!(1e-3 * footprint > 1e-4, "the sheet is thinner than the reference's resolution");
+    assert!((0..32 * 18).all(|i| reference.is_hit(i)), "the reference sees the sheet");
+    let mut blind = reference.clone();
+    blind.depth.fill(f32::INFINITY);
+    let e = compare_resolved(&scene, &opts, &blind, &reference);
+    assert_eq!((e.reference_ambiguous, e.reference_missed), (0, 0));
+    assert_eq!(e.hit_mismatch_resolved, 1.0);
 }
 
 /// A hit is confirmed where the f64 tree is inside near it on the pixel's ray: a hit on the
@@ -261,12 +283,21 @@ fn fuzz_finding_a_bent_thin_sheet() {
 /// The `differential` fuzz target's ninth finding (5 bytes, after about 11 800 inputs, three
 /// minutes into a 10-minute run, 2026-12-17, with the look above): 5 cm spheres under three bends
 /// and a twist, drawn out into filaments, 0.19 % (10 pixels over, after 3 the reference missed and
-/// 1 it cannot decide by turning the ray): rays the reference sees cross a filament, the fast
-/// path's probes step past it. Those rays meet the filaments closer than a thousandth of a pixel
-/// to their surface: with the surface moved by that much inwards or outwards the reference's own
-/// answer changes on all 11 pixels left (96×54), so they are decided below its resolution
-/// (`ambiguous_pixels`), and none is left.
+/// 1 it cannot decide): rays the reference sees cross a filament, the fast path's probes step past
+/// it. Kept as a failing case: `cargo test --release --test differential -- --ignored`.
 #[test]
+#[ignore = "known failure: filaments under three bends and a twist"]
 fn fuzz_finding_filaments_under_three_bends() {
     octomarch::fuzzing::differential::differential_property(&[0x28, 0x97, 0x97, 0x97, 0x41]);
+}
+
+/// The `differential` fuzz target's tenth finding (8 bytes, 2026-12-17, a 10-minute run of
+/// 18 600 inputs): a plane's shell 0.001 thick scaled by 0.2 (a sheet 2e-4 thick) under two
+/// bends of −2, seen face-on from 3.6 units: 17 % of the frame. The reference crosses the sheet in
+/// 1 300–4 500 steps; the fast path's rays crawl 25 000–32 000 steps along the bent bound and
+/// step past it. Kept as a failing case: `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: a thin sheet under two strong bends, seen face-on"]
+fn fuzz_finding_a_thin_sheet_under_two_bends_face_on() {
+    octomarch::fuzzing::differential::differential_property(&[0x29, 0x29, 0x41, 0xff, 0xff, 0x27, 0xac, 0x21]);
 }

@@ -20,8 +20,8 @@ pub struct ErrorReport {
     /// unsure (shown yellow in the error picture).
     pub reference_exhausted: u64,
     /// Pixels where the frames disagree and the reference's own outcome changes with its ray
-    /// turned, or its surface moved, by a thousandth of a pixel ([`ambiguous_pixels`]); counted
-    /// by [`compare_resolved`] only.
+    /// turned by a thousandth of a pixel ([`ambiguous_pixels`]); counted by [`compare_resolved`]
+    /// only.
     pub reference_ambiguous: u64,
     /// Pixels the reference misses where the frame's hit is a crossing of the f64 tree
     /// ([`confirmed_hits`]): surfaces the reference stepped over. Counted by
@@ -82,9 +82,9 @@ pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
 /// [`compare`] for `test`, a frame of `scene`, where the pixels on which the frames disagree
 /// are checked once more: where the frame's hit is a crossing of the f64 tree the reference
 /// stepped over ([`confirmed_hits`], `reference_missed`), and where the reference's own outcome
-/// changes with its ray turned or its surface moved by a thousandth of a pixel
-/// ([`ambiguous_pixels`], `reference_ambiguous`), the pixel is not counted as an error. Six
-/// one-ray reference marches for each such pixel.
+/// changes with its ray turned by a thousandth of a pixel ([`ambiguous_pixels`],
+/// `reference_ambiguous`), the pixel is not counted as an error. Four one-ray reference marches
+/// for each such pixel.
 pub fn compare_resolved(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &Frame) -> ErrorReport {
     let mut e = compare(test, reference);
     let n = test.depth.len();
@@ -94,7 +94,7 @@ pub fn compare_resolved(scene: &Scene, opts: &RenderOptions, test: &Frame, refer
     // `missed` is a subsequence of `disagree`: one pass takes it out.
     let mut rest = missed.iter().peekable();
     disagree.retain(|i| rest.next_if_eq(&i).is_none());
-    let ambiguous = ambiguous_pixels(scene, opts, test, reference, &disagree);
+    let ambiguous = ambiguous_pixels(scene, opts, reference, &disagree);
     e.reference_missed = missed.len() as u64;
     e.reference_ambiguous = ambiguous.len() as u64;
     let resolved = n as u64 - e.reference_exhausted - e.reference_missed - e.reference_ambiguous;

@@ -3,14 +3,13 @@
 //! reach the cap march on, from the start, with three times the steps; those still marching
 //! then are reported as unresolved.
 
-use crate::sdf::{Node, Sdf};
-use glam::DVec3;
-use rayon::prelude::*;
 use crate::lanes::V3;
 use crate::march::{EpsilonMode, MarchSettings, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::{Scene, Settings};
 use crate::shade::{NormalMode, NormalSettings};
+use glam::DVec3;
+use rayon::prelude::*;
 
 /// The reference's first step cap: rays that reach it march again with [`REFERENCE_MAX_STEPS`].
 pub const REFERENCE_FIRST_STEPS: u32 = 20_000;
@@ -66,13 +65,18 @@ pub fn render_reference(scene: &Scene, opts: &RenderOptions) -> Frame {
 pub const AMBIGUITY_TURN: f64 = 1e-3;
 
 /// Of the pixels `asked`, those whose reference outcome (hit or miss) changes when the pixel's ray
-/// is turned by [`AMBIGUITY_TURN`] of a pixel left, right, up or down, or when the surface is
-/// moved by that much of the pixel's footprint (at the depth where `test` or the reference hits)
-/// outwards or inwards: a ray that crosses a sheet or a pocket by less than that, or passes a rim
-/// closer than that, is decided below the reference's own resolution, and its answer there is not
-/// ground truth. Six one-ray reference marches a pixel, so callers ask only for pixels where it
-/// matters (see [`compare_resolved`](super::compare_resolved)).
-pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &Frame, asked: &[usize]) -> Vec<usize> {
+/// is turned by [`AMBIGUITY_TURN`] of a pixel left, right, up or down: a ray that passes a rim
+/// closer than that, or crosses a sheet edge-on by less than that, is decided below the
+/// reference's own resolution, and its answer there is not ground truth. Four one-ray reference
+/// marches a pixel, so callers ask only for pixels where it matters (see
+/// [`compare_resolved`](super::compare_resolved)).
+///
+/// The surface is not moved instead (the tree plus or minus a thousandth of the footprint): in
+/// bound units that is not a geometric distance. Under a loose bound it erases sheets far thicker
+/// than that, and it erases a thin sheet seen face-on, which every nearby ray crosses; the
+/// random-scene fuzz target found both excused that way (a sheet 2e-4 thick under two bends, 17 %
+/// of the frame).
+pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, reference: &Frame, asked: &[usize]) -> Vec<usize> {
     let rays = scene.camera.rays(opts.width, opts.height);
     let (side, up, _) = scene.camera.basis();
     let turn = (AMBIGUITY_TURN * rays.pixel_angle).tan();
@@ -85,15 +89,7 @@ pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, test: &Frame, refer
             |p, &i| {
                 let dir = rays.dir((i % width) as f64, (i / width) as f64);
                 let hit = reference.is_hit(i);
-                let depth = if hit { reference.depth[i] } else { test.depth.get(i).copied().unwrap_or(f32::NAN) };
-                let turned = [side, -side, up, -up].iter().any(|&a| reference_ray_hits(p, &one_ray, dir + a * turn) != hit);
-                let shift = AMBIGUITY_TURN * rays.pixel_angle * depth as f64;
-                let moved = shift.is_finite()
-                    && [shift, -shift].iter().any(|&r| {
-                        let grown = Scene { sdf: Sdf::new(Node::Round { child: one_ray.sdf.clone(), r }), ..one_ray.clone() };
-                        reference_ray_hits(&mut one_ray_reference(&grown), &grown, dir) != hit
-                    });
-                turned || moved
+                [side, -side, up, -up].iter().any(|&a| reference_ray_hits(p, &one_ray, dir + a * turn) != hit)
             },
         )
         .collect();
