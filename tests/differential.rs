@@ -284,18 +284,21 @@ fn fuzz_finding_a_bent_thin_sheet() {
 /// minutes into a 10-minute run, 2026-12-17, with the look above): 5 cm spheres under three bends
 /// and a twist, drawn out into filaments, 0.19 % (10 pixels over, after 3 the reference missed and
 /// 1 it cannot decide): rays the reference sees cross a filament, the fast path's probes step past
-/// it. Kept as a failing case: `cargo test --release --test differential -- --ignored`.
+/// it, their six further looks spent. With looks that probes earn back and looks on towards the
+/// gap's nearer end, 0.077 %.
 #[test]
-#[ignore = "known failure: filaments under three bends and a twist"]
 fn fuzz_finding_filaments_under_three_bends() {
     octomarch::fuzzing::differential::differential_property(&[0x28, 0x97, 0x97, 0x97, 0x41]);
 }
 
 /// The `differential` fuzz target's tenth finding (8 bytes, 2026-12-17, a 10-minute run of
 /// 18 600 inputs): a plane's shell 0.001 thick scaled by 0.2 (a sheet 2e-4 thick) under two
-/// bends of −2, seen face-on from 3.6 units: 17 % of the frame. The reference crosses the sheet in
-/// 1 300–4 500 steps; the fast path's rays crawl 25 000–32 000 steps along the bent bound and
-/// step past it. Kept as a failing case: `cargo test --release --test differential -- --ignored`.
+/// bends of −2, seen face-on from 3.6 units and folded back on itself: 17 % of the frame. The
+/// bound there is about 30 times loose, so along a ray the sheet is a pocket 1e-4 long and 3e-6
+/// deep; the fast path's rays spent their six further looks on the first dip that read nearly
+/// zero and stepped over the sheets behind it. Looks that probes earn back and looks on towards
+/// the gap's nearer end take it to 0.135 %: what is left are rays 60–100 units out. Kept as a
+/// failing case: `cargo test --release --test differential -- --ignored`.
 #[test]
 #[ignore = "known failure: a thin sheet under two strong bends, seen face-on"]
 fn fuzz_finding_a_thin_sheet_under_two_bends_face_on() {

@@ -110,12 +110,13 @@ impl MarchSettings {
 
 impl Default for MarchSettings {
     /// octomarch's defaults, picked on the front that `octomarch pareto part6` measured (README):
-    /// ε = 0.003 of the pixel footprint, ω = 1.2 with the fallback, 32768 steps keeping the best
-    /// candidate (rays still marching checked every 512 steps for a grazed surface), hits
-    /// confirmed as crossings and refined, bounds clipping and the cone pre-pass.
+    /// ε = 0.003 of the pixel footprint, ω = 1.2 with the fallback, 60 000 steps (the reference's
+    /// own final cap) keeping the best candidate (rays still marching checked every 512 steps for
+    /// a grazed surface), hits confirmed as crossings and refined, bounds clipping and the cone
+    /// pre-pass.
     fn default() -> Self {
         MarchSettings {
-            max_steps: 32768,
+            max_steps: 60_000,
             epsilon: 0.003,
             epsilon_mode: EpsilonMode::Pixel,
             min_dist: 0.0,

@@ -32,10 +32,18 @@ pub const CONVERGED: f64 = 0.125;
 
 /// With refinement on, a probe's gap gets one look where a dip would lie; a look that misses within
 /// [`CONVERGED`] thresholds of a surface may have landed beside a narrow dip (a filament the ray
-/// grazes) and looks on into what is left of the gap. This many such further looks a ray may take
-/// in all: enough to find the dip, few enough that rays crawling along loose bounds, which leave
-/// gaps every few probes, do not spend their steps on them.
+/// grazes) and looks on into what is left of the gap. A ray holds at most this many further looks:
+/// enough to find the dip, few enough that rays crawling along loose bounds, which leave gaps
+/// every few probes, do not spend their steps on them.
 pub const MORE_LOOKS: f64 = 6.0;
+
+/// Further looks a probe earns back per ε(t) of its reach, up to [`MORE_LOOKS`]: a ray that spent
+/// its looks on one dip has looks again a few probes on, where a sheet folded back on itself or
+/// the next of a stack of sheets is crossed (a budget per ray left those to be stepped over: a
+/// sheet 2e-4 thick under two bends, seen face-on, 17 % of the frame missed). Half a look per ε:
+/// a quarter left more of those sheets missed (2.4 %), one a look let rays that crawl along loose
+/// bounds spend their steps looking (hard seed 1617 1.6 %).
+pub const LOOKS_PER_PROBE_REACH: f64 = 1.0 / 2.0;
 
 /// Every this many steps, with [`StepCap::Best`], a ray still marching is checked for a surface it
 /// grazes ahead (and closed on it), so that grazed floors and horizons cost about what they cost
@@ -252,12 +260,16 @@ impl<T: Real> LaneState<T> {
         let span = self.t - self.probe_from;
         let gap = probed & !crossed & (self.probe_d + d).lt(span);
         // A look that misses within ε/8 of a surface may have landed beside a dip: while the ray
-        // has looks left, it looks on into the part of the gap before the look if that is still
-        // open (the part after it is given up), else into the part after it, the look becoming
-        // the safe point. Otherwise it goes back to the probe and marches on.
-        let more = look_miss & self.looks_left.gt(zero) & near;
-        let before = more & (self.probe_d + d).lt(span);
-        let after = more & !before & (d + self.look_d).lt(self.look_from - self.t);
+        // has looks left, it looks on into one part of the gap, the other being given up: the
+        // part whose far end reads the smaller distance (where the distance falls, towards the
+        // dip), if that part is still open, else the other if it is. Looking on after the look
+        // makes it the safe point. Otherwise the ray goes back to the probe and marches on.
+        let more = look_miss & self.looks_left.ge(T::one()) & near;
+        let before_open = (self.probe_d + d).lt(span);
+        let after_open = (d + self.look_d).lt(self.look_from - self.t);
+        let towards_after = after_open & self.look_d.lt(self.probe_d);
+        let before = more & before_open & !towards_after;
+        let after = more & !before & after_open;
         self.look_from = T::select(before, self.t, self.look_from);
         self.look_d = T::select(before, d, self.look_d);
         self.probe_from = T::select(after, self.t, self.probe_from);
@@ -300,6 +312,10 @@ impl<T: Real> LaneState<T> {
         self.probing = probe;
         self.probe_from = T::select(probe, self.t, self.probe_from);
         self.probe_d = T::select(probe, d, self.probe_d);
+        // Each probe earns back a share of a further look, by its reach: a ray that spent its
+        // looks on one dip has some again for the next one a few probes on.
+        let earned = (self.looks_left + self.reach * T::splat(LOOKS_PER_PROBE_REACH)).min(T::splat(MORE_LOOKS));
+        self.looks_left = T::select(probe, earned, self.looks_left);
         let aside = probe | gap | look_miss;
         let step =
             T::select(into_gap, to_gap, T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)));

@@ -2,8 +2,8 @@
 // each the shader twin of the CPU's code for one lane (src/march/state.rs, src/shade). The scene's
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
 // generated in front of this file, and so are the march's rule constants (PROBE, PROBE_MAX,
-// CONVERGED, MORE_LOOKS, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written from Rust). Points are
-// relative to the camera's eye, which is the origin.
+// CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written
+// from Rust). Points are relative to the camera's eye, which is the origin.
 
 // What a march found (march::MarchResult for one ray).
 struct Marched {
@@ -141,10 +141,14 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let crossed: bool = probed && close;
                 let span: f32 = t - probe_from;
                 let gap: bool = probed && !crossed && probe_d + d < span;
-                // A look that missed within ε/8 looks on, before itself or after (LaneState::step).
-                let more: bool = look_miss && looks_left > 0.0 && d < eps * CONVERGED;
-                let before: bool = more && probe_d + d < span;
-                let after: bool = more && !before && d + look_d < look_from - t;
+                // A look that missed within ε/8 looks on, into the part of the gap towards its
+                // nearer end if that is open, else the other (LaneState::resolve_gap).
+                let more: bool = look_miss && looks_left >= 1.0 && d < eps * CONVERGED;
+                let before_open: bool = probe_d + d < span;
+                let after_open: bool = d + look_d < look_from - t;
+                let towards_after: bool = after_open && look_d < probe_d;
+                let before: bool = more && before_open && !towards_after;
+                let after: bool = more && !before && after_open;
                 if (before) {
                     look_from = t;
                     look_d = d;
@@ -184,6 +188,8 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 if (probe) {
                     probe_from = t;
                     probe_d = d;
+                    // Each probe earns back a share of a further look, by its reach.
+                    looks_left = min(looks_left + reach * LOOKS_PER_PROBE_REACH, MORE_LOOKS);
                 }
                 aside = probe || gap || look_miss;
                 advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, into_gap);
