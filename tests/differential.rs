@@ -304,3 +304,16 @@ fn fuzz_finding_filaments_under_three_bends() {
 fn fuzz_finding_a_thin_sheet_under_two_bends_face_on() {
     octomarch::fuzzing::differential::differential_property(&[0x29, 0x29, 0x41, 0xff, 0xff, 0x27, 0xac, 0x21]);
 }
+
+/// The `differential` fuzz target's eleventh finding (11 bytes, 2026-12-17, after about 4 400
+/// inputs of a 10-minute run on session 12's final code): an octahedron under a twist of −3 and
+/// three bends, 0.116 % (6 pixels: 4 hits the reference does not see and does not confirm, 2
+/// misses; 0.25 % with session 11's rules, so not new with this session's). Kept as a failing
+/// case: `cargo test --release --test differential -- --ignored`.
+#[test]
+#[ignore = "known failure: a twisted octahedron under three bends"]
+fn fuzz_finding_a_twisted_octahedron_under_three_bends() {
+    octomarch::fuzzing::differential::differential_property(&[
+        0xd9, 0xd9, 0xd9, 0xf1, 0xd9, 0x28, 0x29, 0xd9, 0x0f, 0x00, 0x0f,
+    ]);
+}

@@ -60,7 +60,7 @@ pub fn render_reference(scene: &Scene, opts: &RenderOptions) -> Frame {
     frame
 }
 
-/// How far, in pixels, the reference's answer is moved to find where it cannot decide: its own
+/// How far, in pixels, a pixel's ray is turned to find where the reference cannot decide: its own
 /// hit threshold, a thousandth of a pixel.
 pub const AMBIGUITY_TURN: f64 = 1e-3;
 
