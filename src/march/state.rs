@@ -258,14 +258,14 @@ impl<T: Real> LaneState<T> {
         // between (a sheet thinner than the probe's reach, a surface the distance only touches,
         // the dip of a grazed filament), so the next point is where a dip would lie.
         let span = self.t - self.probe_from;
-        let gap = probed & !crossed & (self.probe_d + d).lt(span);
+        let before_open = (self.probe_d + d).lt(span);
+        let gap = probed & !crossed & before_open;
         // A look that misses within ε/8 of a surface may have landed beside a dip: while the ray
         // has looks left, it looks on into one part of the gap, the other being given up: the
         // part whose far end reads the smaller distance (where the distance falls, towards the
         // dip), if that part is still open, else the other if it is. Looking on after the look
         // makes it the safe point. Otherwise the ray goes back to the probe and marches on.
         let more = look_miss & self.looks_left.ge(T::one()) & near;
-        let before_open = (self.probe_d + d).lt(span);
         let after_open = (d + self.look_d).lt(self.look_from - self.t);
         let towards_after = after_open & self.look_d.lt(self.probe_d);
         let before = more & before_open & !towards_after;

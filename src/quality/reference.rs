@@ -85,7 +85,7 @@ pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, reference: &Frame, 
     let flips: Vec<bool> = asked
         .par_iter()
         .map_init(
-            || one_ray_reference(&one_ray),
+            || reference_prepared(&one_ray),
             |p, &i| {
                 let dir = rays.dir((i % width) as f64, (i / width) as f64);
                 let hit = reference.is_hit(i);
@@ -100,20 +100,9 @@ pub fn ambiguous_pixels(scene: &Scene, opts: &RenderOptions, reference: &Frame, 
 /// at its final step cap (a ray under the first cap ends as it does in the first pass), and a
 /// field of view that gives the single pixel the footprint `pixel_angle`, so ε is the frame's.
 fn one_ray_scene(scene: &Scene, pixel_angle: f64) -> Scene {
-    let mut s = scene.clone();
-    let mut settings = reference_settings(&scene.march);
-    settings.march.max_steps = REFERENCE_MAX_STEPS;
-    s.set_settings(settings);
+    let mut s = reference_scene(scene, REFERENCE_MAX_STEPS);
     s.camera.fov_y = (2.0 * (0.5 * pixel_angle).atan()).to_degrees();
     s
-}
-
-/// The reference's compiled tree for a [`one_ray_scene`].
-fn one_ray_reference(scene: &Scene) -> Prepared<f64> {
-    let mut p = Prepared::<f64>::new(scene);
-    p.bisect = 48;
-    p.cull = false;
-    p
 }
 
 /// Whether the reference's ray from `scene`'s eye along `dir` hits (`p` prepared from `scene`;
@@ -158,17 +147,28 @@ pub fn confirmed_hits(scene: &Scene, opts: &RenderOptions, test: &Frame, asked: 
 
 /// One reference render of `scene` with `max_steps`.
 fn reference_pass(scene: &Scene, opts: &RenderOptions, max_steps: u32) -> Frame {
+    let mut p = reference_prepared(&reference_scene(scene, max_steps));
+    // Soft shadows as the minimum over the continuous ray: what the fast estimate approximates.
+    p.dense_shadows = true;
+    let mut frame = Frame::new(opts.width, opts.height);
+    p.render_into(&opts.with_outputs(Outputs::ALL), &mut frame);
+    frame
+}
+
+/// `scene` with the reference's settings and `max_steps`.
+fn reference_scene(scene: &Scene, max_steps: u32) -> Scene {
     let mut s = scene.clone();
     let mut settings = reference_settings(&scene.march);
     settings.march.max_steps = max_steps;
     s.set_settings(settings);
-    let mut p = Prepared::<f64>::new(&s);
+    s
+}
+
+/// The reference's compiled tree for a [`reference_scene`]: hits bisected, and every ray marched
+/// on the full tree (the reference shares no culling with the fast path).
+fn reference_prepared(scene: &Scene) -> Prepared<f64> {
+    let mut p = Prepared::<f64>::new(scene);
     p.bisect = 48;
-    // Soft shadows as the minimum over the continuous ray: what the fast estimate approximates.
-    p.dense_shadows = true;
-    // Every ray marched on the full tree: the reference shares no culling with the fast path.
     p.cull = false;
-    let mut frame = Frame::new(opts.width, opts.height);
-    p.render_into(&opts.with_outputs(Outputs::ALL), &mut frame);
-    frame
+    p
 }
