@@ -297,10 +297,9 @@ fn fuzz_finding_filaments_under_three_bends() {
 /// bound there is about 30 times loose, so along a ray the sheet is a pocket 1e-4 long and 3e-6
 /// deep; the fast path's rays spent their six further looks on the first dip that read nearly
 /// zero and stepped over the sheets behind it. Looks that probes earn back and looks on towards
-/// the gap's nearer end take it to 0.135 %: what is left are rays 60–100 units out. Kept as a
-/// failing case: `cargo test --release --test differential -- --ignored`.
+/// the gap's nearer end took it to 0.135 %, rays finished alone with the march's own rules (a
+/// stream's last ray fell back to `d < ε`) to 0.077 %.
 #[test]
-#[ignore = "known failure: a thin sheet under two strong bends, seen face-on"]
 fn fuzz_finding_a_thin_sheet_under_two_bends_face_on() {
     octomarch::fuzzing::differential::differential_property(&[0x29, 0x29, 0x41, 0xff, 0xff, 0x27, 0xac, 0x21]);
 }
@@ -308,12 +307,29 @@ fn fuzz_finding_a_thin_sheet_under_two_bends_face_on() {
 /// The `differential` fuzz target's eleventh finding (11 bytes, 2026-12-17, after about 4 400
 /// inputs of a 10-minute run on session 12's final code): an octahedron under a twist of −3 and
 /// three bends, 0.116 % (6 pixels: 4 hits the reference does not see and does not confirm, 2
-/// misses; 0.25 % with session 11's rules, so not new with this session's). Kept as a failing
-/// case: `cargo test --release --test differential -- --ignored`.
+/// misses). The four hits were phantoms: the stream hands its last ray to the one-lane marcher,
+/// which marched it with `d < ε` as the hit test instead of the crossing rule, and rays passing a
+/// rim under the warps' loose bound between ε/8 and ε of it became hits. With the march's rules
+/// kept there, 0.039 %.
 #[test]
-#[ignore = "known failure: a twisted octahedron under three bends"]
 fn fuzz_finding_a_twisted_octahedron_under_three_bends() {
     octomarch::fuzzing::differential::differential_property(&[
         0xd9, 0xd9, 0xd9, 0xf1, 0xd9, 0x28, 0x29, 0xd9, 0x0f, 0x00, 0x0f,
+    ]);
+}
+
+/// The `differential` fuzz target's twelfth finding (14 bytes, 2026-12-17, after about 5 900
+/// inputs of a 10-minute run, session 13): a 5 cm sphere minus one 2.9e-6 larger, which is empty,
+/// its distance down to 1.45e-6 where the two surfaces nearly meet: 2.95 % of the frame phantom
+/// hits, where rays read a distance below ε/8 and count as converged (the bound is tight there,
+/// so that is a hit without a probe). Hits as crossings under every bound fix it (0 %), but cost
+/// Part 6 7.6 % and shade a 1000:1 disc's rim dark from inside (`disc_needle` 63 → 49 dB), so
+/// that is not in yet. Kept as a failing case: `cargo test --release --test differential --
+/// --ignored`.
+#[test]
+#[ignore = "known failure: a tight bound that dips below ε/8 without a surface"]
+fn fuzz_finding_a_sphere_minus_a_slightly_larger_one() {
+    octomarch::fuzzing::differential::differential_property(&[
+        0xa0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02, 0x64, 0x02, 0x14,
     ]);
 }

@@ -131,3 +131,82 @@ fn every_strategy_and_lane_type_gives_each_ray_the_one_lane_outcome() {
     eprintln!("{rays} rays compared, {differ} differ (warps only)");
     assert!(differ * 1000 <= rays, "{differ} of {rays} rays differ");
 }
+
+/// The last ray of a tile, marched on alone after the others stopped (the packet's and the
+/// stream's hand-back to the one-lane marcher), keeps the march's rules: a ray that passes a
+/// sphere's rim half a hit threshold away is a miss under refinement, as it is marched alone (a
+/// stream's handed-back ray once fell back to the `d < ε` test there: a phantom hit).
+fn grazing_last_ray<T: Real>(strategy: Strategy) -> Vec<(bool, f64)> {
+    let tree = simplify(&octomarch::sphere(1.0).expect("a sphere"));
+    let (dist, single) = (compile::<T>(&tree), compile::<f32>(&tree));
+    // Without over-relaxation: the grazing ray's first step, 4.8 units, would overshoot and end
+    // its over-relaxation, and such a ray is not handed back.
+    let s = MarchSettings { max_dist: 20.0, omega: 1.0, ..MarchSettings::default() };
+    let pixel_angle = 1e-3;
+    let params = MarchParams::<T>::new(&s, pixel_angle);
+    let eye = DVec3::new(0.0, 0.0, 5.0);
+    // Passing the sphere half of ε(t) from its rim, about 4.9 units out: the ray's distance to the
+    // centre, 5·sin θ, is 1 + that.
+    let miss_by = 0.5 * s.epsilon * pixel_angle * 4.9;
+    let sin = (1.0 + miss_by) / 5.0;
+    let grazing = DVec3::new(0.0, sin, -(1.0 - sin * sin).sqrt());
+    let rays = 2 * T::LANES;
+    let mut b = RayBatch::<T>::default();
+    for base in (0..rays).step_by(T::LANES) {
+        let dir = V3::<T>::from_lanes(|i| if base + i == rays - 1 { grazing } else { DVec3::NEG_Z });
+        b.start(base, &dir, T::splat(0.0), T::splat(s.max_dist), T::LANE_BITS);
+    }
+    let marcher = TileMarcher { dist: &dist, single: Some(&single), origin: eye, params: &params, strategy };
+    marcher.march(&mut b, rays);
+    (0..rays).map(|r| (b.hit[r].into() > 0.5, b.t[r].into())).collect()
+}
+
+#[test]
+fn a_ray_marched_on_alone_keeps_the_crossing_rule() {
+    let runs = [
+        ("f32 packets", grazing_last_ray::<f32>(Strategy::Packets)),
+        ("f32x8 packets", grazing_last_ray::<f32x8>(Strategy::Packets)),
+        ("f32x8 stream", grazing_last_ray::<f32x8>(Strategy::Stream)),
+        ("f32x16 packets", grazing_last_ray::<f32x16>(Strategy::Packets)),
+        ("f32x16 stream", grazing_last_ray::<f32x16>(Strategy::Stream)),
+        ("Pair<f32x16> stream", grazing_last_ray::<Pair<f32x16>>(Strategy::Stream)),
+    ];
+    for (how, rays) in runs {
+        let (last, others) = rays.split_last().expect("rays");
+        assert!(
+            others.iter().all(|&(hit, t)| hit && (t - 4.0).abs() < 1e-3),
+            "{how}: the rays at the centre hit: {others:?}"
+        );
+        assert!(!last.0, "{how}: the ray passing the rim half a threshold away hit at {}", last.1);
+    }
+}
+
+/// Rays that meet a surface face-on with over-relaxation (the defaults' ω = 1.2) end on it: the
+/// over-relaxed step lands (ω − 1)·d inside, where the distance falls linearly the overlap test
+/// passes with equality, and the hit's refinement steps back onto the surface (it used to stop
+/// 0.8 units inside a sphere seen from 4 units).
+#[test]
+fn a_surface_met_face_on_is_hit_on_it_not_inside() {
+    fn depths<T: Real>(strategy: Strategy) -> Vec<f64> {
+        let tree = simplify(&octomarch::sphere(1.0).expect("a sphere"));
+        let (dist, single) = (compile::<T>(&tree), compile::<f32>(&tree));
+        let s = MarchSettings { max_dist: 20.0, ..MarchSettings::default() };
+        let params = MarchParams::<T>::new(&s, 1e-3);
+        let mut b = RayBatch::<T>::default();
+        b.start(0, &V3::<T>::splat(DVec3::NEG_Z), T::splat(0.0), T::splat(s.max_dist), T::LANE_BITS);
+        let eye = DVec3::new(0.0, 0.0, 5.0);
+        let marcher = TileMarcher { dist: &dist, single: Some(&single), origin: eye, params: &params, strategy };
+        marcher.march(&mut b, T::LANES);
+        (0..T::LANES).map(|r| if b.hit[r].into() > 0.5 { b.t[r].into() } else { f64::NAN }).collect()
+    }
+    let runs = [
+        ("f32", depths::<f32>(Strategy::Packets)),
+        ("f32x8 packets", depths::<f32x8>(Strategy::Packets)),
+        ("f32x8 stream", depths::<f32x8>(Strategy::Stream)),
+        ("Pair<f32x16> packets", depths::<Pair<f32x16>>(Strategy::Packets)),
+    ];
+    let eps = MarchSettings::default().epsilon * 1e-3 * 4.0;
+    for (how, t) in runs {
+        assert!(t.iter().all(|t| (t - 4.0).abs() <= eps), "{how}: hits at {t:?}, the surface at 4");
+    }
+}

@@ -121,6 +121,26 @@ pub fn march<T: Real>(
     active: T::Mask,
     m: &MarchParams<T>,
 ) -> MarchResult<T> {
+    let mut res = march_unrefined(f, origin, dir, t0, t1, active, m);
+    if (m.refine || m.bisect > 0) && T::any(res.hit) {
+        res.evals += refine_hits(f, origin, dir, &mut res.t, res.hit, m);
+    }
+    res
+}
+
+/// [`march`] without the final refinement of the hits, for a caller that refines them later
+/// (the stream refines its rays' hits packet-wide). The march itself is the same: with
+/// [`MarchParams::refine`] a hit is still a confirmed crossing, never `d < ε` alone.
+#[inline]
+pub(crate) fn march_unrefined<T: Real>(
+    f: &Eval<T>,
+    origin: &V3<T>,
+    dir: &V3<T>,
+    t0: T,
+    t1: T,
+    active: T::Mask,
+    m: &MarchParams<T>,
+) -> MarchResult<T> {
     let mut s = LaneState::new(t0, t1, active, m);
     let mut evals = 0u32;
     for steps in 1..=m.max_steps {
@@ -140,25 +160,21 @@ pub fn march<T: Real>(
             && T::any(s.active)
             && s.can_hand_off(m)
         {
-            let mut t = s.safe_t();
-            if (m.refine || m.bisect > 0) && T::any(s.hit) {
-                evals += refine_hits(f, origin, dir, &mut t, s.hit, m);
-            }
+            let t = s.safe_t();
             let (hit, steps, pending) = (s.hit, s.steps, s.active);
             return MarchResult { t, hit, steps, exhausted: T::mask_splat(false), evals, pending };
         }
     }
     let capped = s.active;
     evals += s.retire_capped(f, (origin, dir), capped, m);
-    let mut t = s.t;
-    if (m.refine || m.bisect > 0) && T::any(s.hit) {
-        evals += refine_hits(f, origin, dir, &mut t, s.hit, m);
-    }
-    MarchResult { t, hit: s.hit, steps: s.steps, exhausted: s.exhausted, evals, pending: T::mask_splat(false) }
+    MarchResult { t: s.t, hit: s.hit, steps: s.steps, exhausted: s.exhausted, evals, pending: T::mask_splat(false) }
 }
 
 /// Moves hit points onto the surface: one more sphere step, then (reference) bisection between the
-/// hit point and a point just beyond it where the sign has changed.
+/// hit point and a point just beyond it where the sign has changed. The step goes back where
+/// the hit point is inside: an over-relaxed step onto a surface met face-on lands (ω − 1)·d
+/// inside it and passes the overlap test with equality (the distance falls linearly there), and
+/// from inside, |d| back along the ray is still inside or on the surface.
 #[inline]
 pub(crate) fn refine_hits<T: Real>(
     f: &Eval<T>,
@@ -171,7 +187,7 @@ pub(crate) fn refine_hits<T: Real>(
     let mut evals = 0;
     let d = f(&(*origin + *dir * *t));
     evals += 1;
-    let mut tt = T::select(hit & d.gt(T::zero()), *t + d, *t);
+    let mut tt = T::select(hit, *t + d, *t);
     if m.bisect > 0 {
         // Look a few ε ahead for the inside; where it is found, bisect the bracket.
         let eps = m.epsilon(tt).max(T::splat(1e-12));

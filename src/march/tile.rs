@@ -4,7 +4,7 @@
 //! the one-lane f32 closure, refines the hits (and bisects them, for the reference); the outcome
 //! is the batch's `t`, `steps`, `hit` and `exhausted`, whatever the strategy.
 
-use super::{MarchParams, MarchResult, RayBatch, march, march_stream, refine_hits};
+use super::{MarchParams, MarchResult, RayBatch, march, march_stream, march_unrefined, refine_hits};
 use crate::compile::Eval;
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use glam::DVec3;
@@ -132,13 +132,15 @@ impl<T: Real> TileMarcher<'_, T> {
     }
 
     /// Marches one handed-back ray on with the f32 closure from `t.0` to `t.1`, with the steps it
-    /// has left after `taken`.
+    /// has left after `taken`; its hit is refined here if `refine_hit`, else by the caller. The
+    /// march's rules are the packet's either way (a hit is a crossing under refinement: a
+    /// finished ray that fell back to `d < ε` made phantom hits beside rims under warps).
     fn finish_one(
         &self,
         dir: DVec3,
         (t0, t1): (f64, f64),
         taken: f64,
-        refine: bool,
+        refine_hit: bool,
         cost: &mut TileCost,
     ) -> Option<MarchResult<f32>> {
         let single = self.single?;
@@ -147,12 +149,15 @@ impl<T: Real> TileMarcher<'_, T> {
             max_steps: base.max_steps.saturating_sub(taken as u32).max(1),
             // Grazing checks count from the ray's first step, whoever took them.
             steps_before: taken as u32,
-            refine: refine && base.refine,
-            bisect: if refine { base.bisect } else { 0 },
             ..base
         };
         let d = V3::new(dir.x as f32, dir.y as f32, dir.z as f32);
-        let res = march(single, &V3::<f32>::splat(self.origin), &d, t0 as f32, t1 as f32, true, &m);
+        let (origin, t0, t1) = (V3::<f32>::splat(self.origin), t0 as f32, t1 as f32);
+        let res = if refine_hit {
+            march(single, &origin, &d, t0, t1, true, &m)
+        } else {
+            march_unrefined(single, &origin, &d, t0, t1, true, &m)
+        };
         cost.packet(1, res.evals);
         Some(res)
     }

@@ -245,11 +245,9 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
         }
     }
     if (REFINE && hit) {
-        // refine_hits: one more sphere step onto the surface.
+        // refine_hits: one more sphere step onto the surface (back onto it from inside).
         let d: f32 = sdf(dir * t);
-        if (d > 0.0) {
-            t = t + d;
-        }
+        t = t + d;
     }
     return Marched(t, steps, hit, exhausted);
 }
