@@ -130,7 +130,7 @@ pub fn march<T: Real>(
 
 /// [`march`] without the final refinement of the hits, for a caller that refines them later
 /// (the stream refines its rays' hits packet-wide). The march itself is the same: with
-/// [`MarchParams::refine`] a hit is still a confirmed crossing, never `d < ε` alone.
+/// [`MarchParams::refine`] the probes and looks still decide the hits, never `d < ε` alone.
 #[inline]
 pub(crate) fn march_unrefined<T: Real>(
     f: &Eval<T>,

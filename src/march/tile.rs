@@ -133,8 +133,8 @@ impl<T: Real> TileMarcher<'_, T> {
 
     /// Marches one handed-back ray on with the f32 closure from `t.0` to `t.1`, with the steps it
     /// has left after `taken`; its hit is refined here if `refine_hit`, else by the caller. The
-    /// march's rules are the packet's either way (a hit is a crossing under refinement: a
-    /// finished ray that fell back to `d < ε` made phantom hits beside rims under warps).
+    /// march's rules are the packet's either way (with refinement, probes and looks decide the
+    /// hits: a finished ray that fell back to `d < ε` made phantom hits beside rims under warps).
     fn finish_one(
         &self,
         dir: DVec3,
