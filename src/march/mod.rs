@@ -107,7 +107,10 @@ pub struct MarchResult<T: Real> {
 }
 
 /// Marches rays `origin + t·dir` for `t` in `[t0, t1)`, lanes in `active` only, all lanes of
-/// the packet together until the last one stops (see `LaneState::step` for one step).
+/// the packet together until the last one stops (see `LaneState::step` for one step). With
+/// [`MarchParams::refine`] the probes and looks decide the hits and each hit is already one
+/// sphere step on, onto the surface; with [`MarchParams::bisect`] the hits are then bisected
+/// onto it (see [`bisect_hits`]).
 ///
 /// At the cap, [`StepCap::Best`] keeps the point of smallest `d/t` seen if it lies within
 /// [`CAP_HIT_FACTOR`] hit thresholds of the surface, or closes a grazing ray on the surface ahead.
@@ -121,28 +124,9 @@ pub fn march<T: Real>(
     active: T::Mask,
     m: &MarchParams<T>,
 ) -> MarchResult<T> {
-    let mut res = march_unrefined(f, origin, dir, t0, t1, active, m);
-    if (m.refine || m.bisect > 0) && T::any(res.hit) {
-        res.evals += refine_hits(f, origin, dir, &mut res.t, res.hit, m);
-    }
-    res
-}
-
-/// [`march`] without the final refinement of the hits, for a caller that refines them later
-/// (the stream refines its rays' hits packet-wide). The march itself is the same: with
-/// [`MarchParams::refine`] the probes and looks still decide the hits, never `d < ε` alone.
-#[inline]
-pub(crate) fn march_unrefined<T: Real>(
-    f: &Eval<T>,
-    origin: &V3<T>,
-    dir: &V3<T>,
-    t0: T,
-    t1: T,
-    active: T::Mask,
-    m: &MarchParams<T>,
-) -> MarchResult<T> {
     let mut s = LaneState::new(t0, t1, active, m);
     let mut evals = 0u32;
+    let mut handed_back = false;
     for steps in 1..=m.max_steps {
         if !T::any(s.active) {
             break;
@@ -160,23 +144,26 @@ pub(crate) fn march_unrefined<T: Real>(
             && T::any(s.active)
             && s.can_hand_off(m)
         {
-            let t = s.safe_t();
-            let (hit, steps, pending) = (s.hit, s.steps, s.active);
-            return MarchResult { t, hit, steps, exhausted: T::mask_splat(false), evals, pending };
+            handed_back = true;
+            break;
         }
     }
-    let capped = s.active;
-    evals += s.retire_capped(f, (origin, dir), capped, m);
-    MarchResult { t: s.t, hit: s.hit, steps: s.steps, exhausted: s.exhausted, evals, pending: T::mask_splat(false) }
+    let (mut t, pending) = if handed_back {
+        (s.safe_t(), s.active)
+    } else {
+        evals += s.retire_capped(f, (origin, dir), s.active, m);
+        (s.t, T::mask_splat(false))
+    };
+    if m.bisect > 0 && T::any(s.hit) {
+        evals += bisect_hits(f, origin, dir, &mut t, s.hit, m);
+    }
+    MarchResult { t, hit: s.hit, steps: s.steps, exhausted: s.exhausted, evals, pending }
 }
 
-/// Moves hit points onto the surface: one more sphere step, then (reference) bisection between the
-/// hit point and a point just beyond it where the sign has changed. The step goes back where
-/// the hit point is inside: an over-relaxed step onto a surface met face-on lands (ω − 1)·d
-/// inside it and passes the overlap test with equality (the distance falls linearly there), and
-/// from inside, |d| back along the ray is still inside or on the surface.
+/// The reference's last word on its hits: looks a few ε(t) either side of each hit for the sign
+/// change and bisects it `m.bisect` times; a hit with no sign change there stays where it is.
 #[inline]
-pub(crate) fn refine_hits<T: Real>(
+pub(crate) fn bisect_hits<T: Real>(
     f: &Eval<T>,
     origin: &V3<T>,
     dir: &V3<T>,
@@ -184,29 +171,21 @@ pub(crate) fn refine_hits<T: Real>(
     hit: T::Mask,
     m: &MarchParams<T>,
 ) -> u32 {
-    let mut evals = 0;
-    let d = f(&(*origin + *dir * *t));
-    evals += 1;
-    let mut tt = T::select(hit, *t + d, *t);
-    if m.bisect > 0 {
-        // Look a few ε ahead for the inside; where it is found, bisect the bracket.
-        let eps = m.epsilon(tt).max(T::splat(1e-12));
-        let (mut lo, mut hi) = (tt - eps * T::splat(4.0), tt + eps * T::splat(4.0));
-        let f_lo = f(&(*origin + *dir * lo));
-        let f_hi = f(&(*origin + *dir * hi));
-        evals += 2;
-        let bracket = hit & f_lo.gt(T::zero()) & f_hi.le(T::zero());
-        if T::any(bracket) {
-            for _ in 0..m.bisect {
-                let mid = (lo + hi) * T::splat(0.5);
-                let inside = f(&(*origin + *dir * mid)).le(T::zero());
-                evals += 1;
-                hi = T::select(inside, mid, hi);
-                lo = T::select(inside, lo, mid);
-            }
-            tt = T::select(bracket, (lo + hi) * T::splat(0.5), tt);
+    let eps = m.epsilon(*t).max(T::splat(1e-12));
+    let (mut lo, mut hi) = (*t - eps * T::splat(4.0), *t + eps * T::splat(4.0));
+    let f_lo = f(&(*origin + *dir * lo));
+    let f_hi = f(&(*origin + *dir * hi));
+    let mut evals = 2;
+    let bracket = hit & f_lo.gt(T::zero()) & f_hi.le(T::zero());
+    if T::any(bracket) {
+        for _ in 0..m.bisect {
+            let mid = (lo + hi) * T::splat(0.5);
+            let inside = f(&(*origin + *dir * mid)).le(T::zero());
+            evals += 1;
+            hi = T::select(inside, mid, hi);
+            lo = T::select(inside, lo, mid);
         }
+        *t = T::select(bracket, (lo + hi) * T::splat(0.5), *t);
     }
-    *t = tt;
     evals
 }

@@ -302,7 +302,11 @@ impl<T: Real> LaneState<T> {
         let plain = ok & !looked & !crossed & !gap;
         let converged = plain & close;
         let h = look_hit | crossed | converged;
-        self.t = T::select(crossed, self.probe_from, self.t);
+        // The hit goes one sphere step on from where its distance was read (a crossing's from
+        // the probe's origin), onto the surface, or back onto it from inside: the step that
+        // refinement would take, without evaluating the distance there again.
+        let (at, d_at) = (T::select(crossed, self.probe_from, self.t), T::select(crossed, self.probe_d, d));
+        self.t = T::select(h, at + d_at, self.t);
         let probe = plain & !converged & d.lt(eps);
         let back = self.look_from - self.t;
         let into_gap = gap | look_on;
@@ -339,7 +343,9 @@ impl<T: Real> LaneState<T> {
         let d = self.best_err * self.best_t.max(T::splat(1e-30));
         let near = capped & d.lt(T::splat(CAP_HIT_FACTOR) * m.epsilon(self.best_t));
         let last_t = self.t;
-        self.t = T::select(near, self.best_t, self.t);
+        // With refinement the candidate goes one sphere step on, as every refined hit does.
+        let at = if m.refine { self.best_t + d } else { self.best_t };
+        self.t = T::select(near, at, self.t);
         self.hit = self.hit | near;
         self.close_grazing(f, ray, capped & !near, last_t, m).0
     }
@@ -394,18 +400,22 @@ impl<T: Real> LaneState<T> {
         let bracket = tried & at(beyond).lt(T::zero());
         let mut evals = 2;
         if T::any(bracket) {
-            let (mut lo, mut hi) = (last_t, beyond);
+            let (mut lo, mut hi, mut d_lo) = (last_t, beyond, d_last);
             for _ in 0..32 {
                 let mid = (lo + hi) * T::splat(0.5);
-                let inside = at(mid).lt(T::zero());
+                let d_mid = at(mid);
+                let inside = d_mid.lt(T::zero());
                 evals += 1;
                 hi = T::select(inside, mid, hi);
                 lo = T::select(inside, lo, mid);
+                d_lo = T::select(inside, d_lo, d_mid);
                 if !T::any(bracket & (hi - lo).gt(m.epsilon(lo))) {
                     break;
                 }
             }
-            self.t = T::select(bracket, lo, self.t);
+            // The bracket's outer end, one sphere step on with refinement.
+            let at_lo = if m.refine { lo + d_lo } else { lo };
+            self.t = T::select(bracket, at_lo, self.t);
             self.hit = self.hit | bracket;
         }
         (evals, bracket)

@@ -30,7 +30,8 @@ pub struct StreamStats {
 ///
 /// Idle lanes take new rays before every evaluation while the queue lasts. Once it is empty and
 /// no more than [`MarchParams::handoff`] lanes are still marching, those rays are handed back in
-/// [`StreamStats::pending`]. Refinement is left to the caller (it needs only the hit points).
+/// [`StreamStats::pending`]. Bisection (the reference's) is left to the caller: it needs only the
+/// hit points.
 pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T>, m: &MarchParams<T>) -> StreamStats {
     let max_steps = T::splat(m.max_steps as f64);
     let mut stats = StreamStats::default();

@@ -1,10 +1,10 @@
 //! The one interface between the renderer and the marchers. The renderer fills a [`RayBatch`]
 //! with a tile's rays (directions and intervals; a ray whose interval is empty is not marched); a
 //! [`TileMarcher`] marches them with its [`Strategy`], finishes the rays its packets hand back on
-//! the one-lane f32 closure, refines the hits (and bisects them, for the reference); the outcome
+//! the one-lane f32 closure, and bisects the hits (for the reference); the outcome
 //! is the batch's `t`, `steps`, `hit` and `exhausted`, whatever the strategy.
 
-use super::{MarchParams, MarchResult, RayBatch, march, march_stream, march_unrefined, refine_hits};
+use super::{MarchParams, MarchResult, RayBatch, bisect_hits, march, march_stream};
 use crate::compile::Eval;
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use glam::DVec3;
@@ -97,12 +97,12 @@ impl<T: Real> TileMarcher<'_, T> {
         for &r in &st.pending[..st.pending_count] {
             self.finish_ray(b, r as usize, &mut cost);
         }
-        // The stream leaves refinement to the end: the hits, packet-wide.
-        if m.refine || m.bisect > 0 {
+        // The stream leaves bisection (the reference's) to the end: the hits, packet-wide.
+        if m.bisect > 0 {
             for base in (0..rays).step_by(T::LANES) {
                 let mut p = b.packet(base);
                 if T::any(p.hit) {
-                    let evals = refine_hits(self.dist, &origin, &p.dir, &mut p.t, p.hit, m);
+                    let evals = bisect_hits(self.dist, &origin, &p.dir, &mut p.t, p.hit, m);
                     cost.evals += evals as u64 * T::LANES as u64;
                     p.t.write_lanes(&mut b.t[base..]);
                 }
@@ -132,15 +132,14 @@ impl<T: Real> TileMarcher<'_, T> {
     }
 
     /// Marches one handed-back ray on with the f32 closure from `t.0` to `t.1`, with the steps it
-    /// has left after `taken`; its hit is refined here if `refine_hit`, else by the caller. The
-    /// march's rules are the packet's either way (with refinement, probes and looks decide the
-    /// hits: a finished ray that fell back to `d < ε` made phantom hits beside rims under warps).
+    /// has left after `taken`, by the packet's rules; its hit is bisected here if `bisect_hit`
+    /// (and the packet bisects), else by the caller.
     fn finish_one(
         &self,
         dir: DVec3,
         (t0, t1): (f64, f64),
         taken: f64,
-        refine_hit: bool,
+        bisect_hit: bool,
         cost: &mut TileCost,
     ) -> Option<MarchResult<f32>> {
         let single = self.single?;
@@ -149,20 +148,17 @@ impl<T: Real> TileMarcher<'_, T> {
             max_steps: base.max_steps.saturating_sub(taken as u32).max(1),
             // Grazing checks count from the ray's first step, whoever took them.
             steps_before: taken as u32,
+            bisect: if bisect_hit { base.bisect } else { 0 },
             ..base
         };
         let d = V3::new(dir.x as f32, dir.y as f32, dir.z as f32);
         let (origin, t0, t1) = (V3::<f32>::splat(self.origin), t0 as f32, t1 as f32);
-        let res = if refine_hit {
-            march(single, &origin, &d, t0, t1, true, &m)
-        } else {
-            march_unrefined(single, &origin, &d, t0, t1, true, &m)
-        };
+        let res = march(single, &origin, &d, t0, t1, true, &m);
         cost.packet(1, res.evals);
         Some(res)
     }
 
-    /// Finishes ray `r` handed back by the stream (its refinement follows with its packet's).
+    /// Finishes ray `r` handed back by the stream (its bisection follows with its packet's).
     fn finish_ray(&self, b: &mut RayBatch<T>, r: usize, cost: &mut TileCost) {
         let dir = DVec3::new(b.dir[0][r].into(), b.dir[1][r].into(), b.dir[2][r].into());
         let (t, taken) = (b.t[r].into(), b.steps[r].into());

@@ -1,4 +1,4 @@
-//! One packet of a marched tile: hits refined, normals and colour computed packet-wide for the
+//! One packet of a marched tile: normals and colour computed packet-wide for the
 //! lanes that hit, then the pixels stored with the frame's counters.
 
 use super::band::{BandOut, PhaseClock, packet_shape};
@@ -14,7 +14,7 @@ use glam::DVec3;
 #[derive(Clone, Copy)]
 pub(crate) struct PacketCtx<'a, T: Real> {
     p: &'a Prepared<T>,
-    /// The march's constants (refinement happens here for streamed tiles).
+    /// The frame's march constants (each tile's marcher starts from them).
     pub params: &'a MarchParams<T>,
     pub view: View,
     /// The camera-relative eye, in lanes.

@@ -51,10 +51,12 @@ fn close_grazing(dir: vec3<f32>, last_t: f32, prev_d: f32, last_step: f32, t1: f
     // One evaluation a pass: the last point, the point past the root, then up to 32 bisections.
     var lo: f32 = last_t;
     var hi: f32 = last_t;
+    var d_lo: f32 = 0.0;
     for (var i: u32 = loop_start(); i < 34u; i = i + 1u) {
         let at: f32 = select(select((lo + hi) * 0.5, hi, i == 1u), last_t, i == 0u);
         let d: f32 = sdf(dir * at);
         if (i == 0u) {
+            d_lo = d;
             let slope: f32 = (prev_d - d) / last_step;
             let root: f32 = last_t + d / max(slope, 1e-30);
             hi = root + (root - last_t) * 0.25 + epsilon_at(root, eps_rel);
@@ -70,17 +72,20 @@ fn close_grazing(dir: vec3<f32>, last_t: f32, prev_d: f32, last_step: f32, t1: f
                 hi = at;
             } else {
                 lo = at;
+                d_lo = d;
             }
             if (!(hi - lo > epsilon_at(lo, eps_rel))) {
                 break;
             }
         }
     }
-    return vec2(lo, 1.0);
+    // The bracket's outer end, one sphere step on with refinement.
+    return vec2(select(lo, lo + d_lo, REFINE), 1.0);
 }
 
 // march::march for one ray from the origin along `dir`, t in [t0, t1): LaneState::step each
-// step, the grazing checks, the step cap's rule and the refinement of hits.
+// step (which with refinement puts a hit one sphere step on), the grazing checks and the step
+// cap's rule.
 fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     var t: f32 = t0;
     var alive: bool = t0 < t1;
@@ -173,8 +178,9 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let plain: bool = ok && !looked && !crossed && !gap;
                 let converged: bool = plain && close;
                 h = look_hit || crossed || converged;
-                if (crossed) {
-                    t = probe_from;
+                if (h) {
+                    // One sphere step on from where the hit's distance was read (LaneState's).
+                    t = select(t, probe_from, crossed) + select(d, probe_d, crossed);
                 }
                 let probe: bool = plain && !converged && d < eps;
                 let back: f32 = look_from - t;
@@ -221,7 +227,10 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
         // miss). At the cap with a check due, the check comes first, as on the CPU.
         let due: bool = GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u;
         let capped: bool = n >= max_steps;
-        let best_hit: bool = CAP_BEST && best_err * max(best_t, 1e-30) < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel);
+        let best_d: f32 = best_err * max(best_t, 1e-30);
+        let best_hit: bool = CAP_BEST && best_d < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel);
+        // With refinement the candidate goes one sphere step on (retire_capped).
+        let best_at: f32 = select(best_t, best_t + best_d, REFINE);
         if (capped) {
             exhausted = true;
             alive = false;
@@ -229,7 +238,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 break;
             }
             if (!due && best_hit) {
-                t = best_t;
+                t = best_at;
                 hit = true;
                 break;
             }
@@ -240,14 +249,9 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
             hit = true;
             alive = false;
         } else if (capped && due && best_hit) {
-            t = best_t;
+            t = best_at;
             hit = true;
         }
-    }
-    if (REFINE && hit) {
-        // refine_hits: one more sphere step onto the surface (back onto it from inside).
-        let d: f32 = sdf(dir * t);
-        t = t + d;
     }
     return Marched(t, steps, hit, exhausted);
 }
