@@ -126,7 +126,6 @@ pub fn march<T: Real>(
 ) -> MarchResult<T> {
     let mut s = LaneState::new(t0, t1, active, m);
     let mut evals = 0u32;
-    let mut handed_back = false;
     for steps in 1..=m.max_steps {
         if !T::any(s.active) {
             break;
@@ -144,20 +143,38 @@ pub fn march<T: Real>(
             && T::any(s.active)
             && s.can_hand_off(m)
         {
-            handed_back = true;
-            break;
+            let t = s.safe_t();
+            let (hit, steps, pending) = (s.hit, s.steps, s.active);
+            let res = MarchResult { t, hit, steps, exhausted: T::mask_splat(false), evals, pending };
+            return bisected(f, origin, dir, res, m);
         }
     }
-    let (mut t, pending) = if handed_back {
-        (s.safe_t(), s.active)
-    } else {
-        evals += s.retire_capped(f, (origin, dir), s.active, m);
-        (s.t, T::mask_splat(false))
+    let capped = s.active;
+    evals += s.retire_capped(f, (origin, dir), capped, m);
+    let res = MarchResult {
+        t: s.t,
+        hit: s.hit,
+        steps: s.steps,
+        exhausted: s.exhausted,
+        evals,
+        pending: T::mask_splat(false),
     };
-    if m.bisect > 0 && T::any(s.hit) {
-        evals += bisect_hits(f, origin, dir, &mut t, s.hit, m);
+    bisected(f, origin, dir, res, m)
+}
+
+/// `res` with its hits bisected where the settings ask for it ([`bisect_hits`]).
+#[inline]
+fn bisected<T: Real>(
+    f: &Eval<T>,
+    origin: &V3<T>,
+    dir: &V3<T>,
+    mut res: MarchResult<T>,
+    m: &MarchParams<T>,
+) -> MarchResult<T> {
+    if m.bisect > 0 && T::any(res.hit) {
+        res.evals += bisect_hits(f, origin, dir, &mut res.t, res.hit, m);
     }
-    MarchResult { t, hit: s.hit, steps: s.steps, exhausted: s.exhausted, evals, pending }
+    res
 }
 
 /// The reference's last word on its hits: looks a few ε(t) either side of each hit for the sign

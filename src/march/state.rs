@@ -382,42 +382,14 @@ impl<T: Real> LaneState<T> {
         last_t: T,
         m: &MarchParams<T>,
     ) -> (u32, T::Mask) {
-        let none = T::mask_splat(false);
         let grazing = lanes & self.last_step.gt(T::zero());
         if !T::any(grazing) {
-            return (0, none);
+            return (0, T::mask_splat(false));
         }
-        let (origin, dir) = ray;
-        let at = |t: T| f(&(*origin + *dir * t));
-        let d_last = at(last_t);
-        let slope = (self.prev_d - d_last) / self.last_step;
-        let root = last_t + d_last / slope.max(T::splat(1e-30));
-        let beyond = root + (root - last_t) * T::splat(0.25) + m.epsilon(root);
-        let tried = grazing & slope.gt(T::zero()) & d_last.gt(T::zero()) & beyond.lt(self.t1);
-        if !T::any(tried) {
-            return (1, none);
-        }
-        let bracket = tried & at(beyond).lt(T::zero());
-        let mut evals = 2;
-        if T::any(bracket) {
-            let (mut lo, mut hi, mut d_lo) = (last_t, beyond, d_last);
-            for _ in 0..32 {
-                let mid = (lo + hi) * T::splat(0.5);
-                let d_mid = at(mid);
-                let inside = d_mid.lt(T::zero());
-                evals += 1;
-                hi = T::select(inside, mid, hi);
-                lo = T::select(inside, lo, mid);
-                d_lo = T::select(inside, d_lo, d_mid);
-                if !T::any(bracket & (hi - lo).gt(m.epsilon(lo))) {
-                    break;
-                }
-            }
-            // The bracket's outer end, one sphere step on with refinement.
-            let at_lo = if m.refine { lo + d_lo } else { lo };
-            self.t = T::select(bracket, at_lo, self.t);
-            self.hit = self.hit | bracket;
-        }
+        let ends = Grazing { lanes: grazing, last_t, prev_d: self.prev_d, last_step: self.last_step, t1: self.t1 };
+        let (evals, bracket, t) = bisect_grazing(f, ray, ends, m);
+        self.t = T::select(bracket, t, self.t);
+        self.hit = self.hit | bracket;
         (evals, bracket)
     }
 
@@ -437,4 +409,56 @@ impl<T: Real> LaneState<T> {
     pub fn safe_t(&self) -> T {
         T::select(self.active & self.prev_step.gt(T::zero()), self.t - self.prev_step + self.prev_d, self.t)
     }
+}
+
+/// What [`bisect_grazing`] needs of the lanes it closes.
+#[derive(Clone, Copy)]
+struct Grazing<T: Real> {
+    /// The lanes to try.
+    lanes: T::Mask,
+    /// Their next point, the distance at their last accepted point and the step taken from it.
+    last_t: T,
+    prev_d: T,
+    last_step: T,
+    /// Their ends.
+    t1: T,
+}
+
+/// The extrapolation and bisection of [`LaneState::close_grazing`]: the evaluations, the lanes
+/// whose sign change was bracketed, and their hit points. Out of line and given the lane state's
+/// values, not the state: the lane state must not escape the march loop, or LLVM keeps all of it
+/// in memory and every select of a step becomes a masked store (Part 6 at 1080p measured 1.5x).
+#[inline(never)]
+fn bisect_grazing<T: Real>(f: &Eval<T>, ray: (&V3<T>, &V3<T>), g: Grazing<T>, m: &MarchParams<T>) -> (u32, T::Mask, T) {
+    let none = T::mask_splat(false);
+    let (origin, dir) = ray;
+    let at = |t: T| f(&(*origin + *dir * t));
+    let d_last = at(g.last_t);
+    let slope = (g.prev_d - d_last) / g.last_step;
+    let root = g.last_t + d_last / slope.max(T::splat(1e-30));
+    let beyond = root + (root - g.last_t) * T::splat(0.25) + m.epsilon(root);
+    let tried = g.lanes & slope.gt(T::zero()) & d_last.gt(T::zero()) & beyond.lt(g.t1);
+    if !T::any(tried) {
+        return (1, none, g.last_t);
+    }
+    let bracket = tried & at(beyond).lt(T::zero());
+    let mut evals = 2;
+    if !T::any(bracket) {
+        return (evals, none, g.last_t);
+    }
+    let (mut lo, mut hi, mut d_lo) = (g.last_t, beyond, d_last);
+    for _ in 0..32 {
+        let mid = (lo + hi) * T::splat(0.5);
+        let d_mid = at(mid);
+        let inside = d_mid.lt(T::zero());
+        evals += 1;
+        hi = T::select(inside, mid, hi);
+        lo = T::select(inside, lo, mid);
+        d_lo = T::select(inside, d_lo, d_mid);
+        if !T::any(bracket & (hi - lo).gt(m.epsilon(lo))) {
+            break;
+        }
+    }
+    // The bracket's outer end, one sphere step on with refinement.
+    (evals, bracket, if m.refine { lo + d_lo } else { lo })
 }
