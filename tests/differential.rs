@@ -321,13 +321,9 @@ fn fuzz_finding_a_twisted_octahedron_under_three_bends() {
 /// The `differential` fuzz target's twelfth finding (14 bytes, 2026-12-17, after about 5 900
 /// inputs of a 10-minute run, session 13): a 5 cm sphere minus one 2.9e-6 larger, which is empty,
 /// its distance down to 1.45e-6 where the two surfaces nearly meet: 2.95 % of the frame phantom
-/// hits, where rays read a distance below ε/8 and count as converged (the bound is tight there,
-/// so that is a hit without a probe). Hits as crossings under every bound fix it (0 %), but cost
-/// Part 6 7.6 % and shade a 1000:1 disc's rim dark from inside (`disc_needle` 63 → 49 dB), so
-/// that is not in yet. Kept as a failing case: `cargo test --release --test differential --
-/// --ignored`.
+/// hits, where rays read a distance below ε/8 and counted as converged (the bound is tight there,
+/// so that was a hit without a probe). With hits as crossings under every bound, 0 %.
 #[test]
-#[ignore = "known failure: a tight bound that dips below ε/8 without a surface"]
 fn fuzz_finding_a_sphere_minus_a_slightly_larger_one() {
     octomarch::fuzzing::differential::differential_property(&[
         0xa0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02, 0x64, 0x02, 0x14,

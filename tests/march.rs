@@ -210,3 +210,44 @@ fn a_surface_met_face_on_is_hit_on_it_not_inside() {
         assert!(t.iter().all(|t| (t - 4.0).abs() <= eps), "{how}: hits at {t:?}, the surface at 4");
     }
 }
+
+/// A distance that dips close to zero without a surface is no hit, under a tight bound too: a
+/// sphere minus one 3e-6 larger is empty, and its distance falls to 1.5e-6 where the two surfaces
+/// nearly meet, below an eighth of the hit threshold. Rays through the middle of it and just
+/// inside its rim all miss (they were hits "all but converged" before hits were crossings
+/// everywhere: the random-scene fuzz target's twelfth finding).
+#[test]
+fn an_empty_difference_whose_distance_dips_near_zero_is_no_hit() {
+    fn hits<T: Real>(strategy: Strategy) -> Vec<bool> {
+        let outer = octomarch::sphere(1.0).expect("a sphere");
+        let larger = octomarch::sphere(1.000003).expect("a sphere");
+        let tree = simplify(&outer.difference(&larger));
+        let (dist, single) = (compile::<T>(&tree), compile::<f32>(&tree));
+        let s = MarchSettings { max_dist: 20.0, ..MarchSettings::default() };
+        let params = MarchParams::<T>::new(&s, 1e-3);
+        let eye = DVec3::new(0.0, 0.0, 5.0);
+        let rays = 2 * T::LANES;
+        let mut b = RayBatch::<T>::default();
+        for base in (0..rays).step_by(T::LANES) {
+            // From the centre out to just inside the rim, over 0.99 of the radius.
+            let dir = V3::<T>::from_lanes(|i| {
+                let x = 0.99 * ((base + i) as f64 / (rays - 1) as f64);
+                (DVec3::new(x, 0.0, 0.0) - eye).normalize()
+            });
+            b.start(base, &dir, T::splat(0.0), T::splat(s.max_dist), T::LANE_BITS);
+        }
+        let marcher = TileMarcher { dist: &dist, single: Some(&single), origin: eye, params: &params, strategy };
+        marcher.march(&mut b, rays);
+        (0..rays).map(|r| b.hit[r].into() > 0.5).collect()
+    }
+    let runs = [
+        ("f32", hits::<f32>(Strategy::Packets)),
+        ("f32x8 packets", hits::<f32x8>(Strategy::Packets)),
+        ("f32x8 stream", hits::<f32x8>(Strategy::Stream)),
+        ("f32x16 stream", hits::<f32x16>(Strategy::Stream)),
+        ("Pair<f32x16> packets", hits::<Pair<f32x16>>(Strategy::Packets)),
+    ];
+    for (how, hit) in runs {
+        assert!(hit.iter().all(|&h| !h), "{how}: rays through an empty shape hit: {hit:?}");
+    }
+}

@@ -27,8 +27,6 @@ pub struct Variant<T: Real> {
     pub nodes: usize,
     /// The box outside which the pruned tree is at least the slack it was pruned for.
     pub reach: Aabb,
-    /// Whether its bound can be loose ([`Sdf::has_loose_bound`]).
-    pub loose_bound: bool,
 }
 
 impl<T: Real> Variant<T> {
@@ -40,7 +38,6 @@ impl<T: Real> Variant<T> {
             single: (T::LANES > 1).then(|| compile::<f32>(tree)),
             nodes: tree.node_count(),
             reach: tree.bounds_at(slack),
-            loose_bound: tree.has_loose_bound(),
         }
     }
 }

@@ -54,11 +54,6 @@ pub struct MarchParams<T> {
     /// Steps the rays took before this march (a ray handed on from a packet): where the grazing
     /// checks' count starts.
     pub steps_before: u32,
-    /// Whether the tree's bound can be loose ([`Sdf::has_loose_bound`](crate::Sdf::has_loose_bound)):
-    /// then a hit is a crossing, never a distance below [`CONVERGED`] thresholds alone. On by
-    /// default (safe for every tree); the renderer turns it off per tile where the tile's tree
-    /// has no warp or loose scale.
-    pub loose_bound: bool,
 }
 
 impl<T: Real> MarchParams<T> {
@@ -77,7 +72,6 @@ impl<T: Real> MarchParams<T> {
             bisect: 0,
             handoff: 0,
             grazing_check: s.grazing_check(),
-            loose_bound: true,
             steps_before: 0,
         }
     }

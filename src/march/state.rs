@@ -23,11 +23,12 @@ pub const PROBE: f64 = 0.25;
 /// a surface within ε of it (at a silhouette) is past it in a few probes instead of crawling.
 pub const PROBE_MAX: f64 = 4.0;
 
-/// With refinement on, a ray this close to a surface (in hit thresholds ε(t)) is a hit without a
-/// probe: it has all but converged on the surface. Only where the bound is tight: under warps and
-/// strong non-uniform scales ([`MarchParams::loose_bound`]) the bound can be hundreds of times
-/// below the distance, a ray passing a rim a pixel away reads a bound below ε/8, and there a hit
-/// is a crossing and nothing else.
+/// With refinement on, a look into a probe's gap that misses this close to a surface (in hit
+/// thresholds ε(t)) may have landed beside a narrow dip, and looks on (see [`MORE_LOOKS`]). It is
+/// not a hit by itself, under any bound: a hit is a crossing. Under warps and strong non-uniform
+/// scales the bound can be hundreds of times below the distance (a ray passing a rim a pixel away
+/// reads a bound below ε/8), and even a tight bound dips below ε/8 without a surface where two
+/// surfaces of a CSG nearly meet (a 5 cm sphere minus one 2.9e-6 larger, empty, reads 1.45e-6).
 pub const CONVERGED: f64 = 0.125;
 
 /// With refinement on, a probe's gap gets one look where a dip would lie; a look that misses within
@@ -182,14 +183,12 @@ impl<T: Real> LaneState<T> {
     }
 
     /// One step of every active lane, `d` being the distance at its current point. Without
-    /// refinement (the article's rule) a hit if `d < ε(t)`; with it, a hit only as a crossing or
-    /// all but converged (see [`PROBE`], [`CONVERGED`]). Otherwise advance by `ω·d`, a miss once
-    /// `t ≥ t1`. With ω > 1 (Enhanced Sphere Tracing, Keinert et al. 2014) a step that overshot —
-    /// the unbounding spheres of two consecutive points no longer overlap — is undone back to the
-    /// last safe point and that lane continues with ω = 1.
-    ///
-    /// Where the bound can be loose ([`MarchParams::loose_bound`]) a distance below
-    /// [`CONVERGED`] thresholds is not a hit by itself: only a crossing is.
+    /// refinement (the article's rule) a hit if `d < ε(t)`; with it, a hit only where the ray is
+    /// inside the solid: a probe past a point within ε(t) that lands inside (a crossing, see
+    /// [`PROBE`]), a look that does, or an ordinary point that does. Otherwise advance by `ω·d`,
+    /// a miss once `t ≥ t1`. With ω > 1 (Enhanced Sphere Tracing, Keinert et al. 2014) a step
+    /// that overshot — the unbounding spheres of two consecutive points no longer overlap — is
+    /// undone back to the last safe point and that lane continues with ω = 1.
     // Always inlined: called out of line (LLVM's choice once the look's share made it larger)
     // the lane state goes through memory every step; Part 6 at 1080p measured 0.79-0.90x.
     #[inline(always)]
@@ -214,12 +213,12 @@ impl<T: Real> LaneState<T> {
         }
         let eps = m.epsilon(self.t);
         let (h, step, aside) = if m.refine {
-            // Inside counts everywhere, all but converged only where the bound is tight. Under a
-            // loose bound a distance of exactly 0 is not inside either: a surface the distance
-            // only touches (a shape minus itself) reads 0 only where rounding lands on it, which
-            // happens in f32 and hardly in f64.
+            // Inside, and only inside: a distance of exactly 0 is not inside either (a surface
+            // the distance only touches, a shape minus itself, reads 0 only where rounding lands
+            // on it, which happens in f32 and hardly in f64); a point on a real surface probes
+            // on and crosses.
             let near = d.lt(eps * T::splat(CONVERGED));
-            let close = ok & if m.loose_bound { d.lt(zero) } else { near };
+            let close = ok & d.lt(zero);
             // Most steps no lane stands at a probe or a look: those take the ordinary rules
             // alone, with the probe and look masks known false (the selects fold away).
             if T::any(ok & (self.probing | self.looking)) {
@@ -300,14 +299,14 @@ impl<T: Real> LaneState<T> {
         let GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, to_gap } = ends;
         // Every other point, a probe that stayed outside included, is an ordinary one.
         let plain = ok & !looked & !crossed & !gap;
-        let converged = plain & close;
-        let h = look_hit | crossed | converged;
+        let inside = plain & close;
+        let h = look_hit | crossed | inside;
         // The hit goes one sphere step on from where its distance was read (a crossing's from
         // the probe's origin), onto the surface, or back onto it from inside: the step that
         // refinement would take, without evaluating the distance there again.
         let (at, d_at) = (T::select(crossed, self.probe_from, self.t), T::select(crossed, self.probe_d, d));
         self.t = T::select(h, at + d_at, self.t);
-        let probe = plain & !converged & d.lt(eps);
+        let probe = plain & !inside & d.lt(eps);
         let back = self.look_from - self.t;
         let into_gap = gap | look_on;
         self.looking = into_gap;

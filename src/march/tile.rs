@@ -126,7 +126,6 @@ impl<T: Real> TileMarcher<'_, T> {
             bisect: m.bisect,
             handoff: 0,
             grazing_check: m.grazing_check,
-            loose_bound: m.loose_bound,
             steps_before: 0,
         }
     }

@@ -123,8 +123,6 @@ struct Tree<'a, T: Real> {
     dist: &'a Eval<T>,
     single: Option<&'a Eval<f32>>,
     nodes: u64,
-    /// Whether its bound can be loose ([`Sdf::has_loose_bound`](crate::Sdf::has_loose_bound)).
-    loose_bound: bool,
 }
 
 /// What a band's tiles share once the band starts.
@@ -301,10 +299,8 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             continue;
         }
         let tree = match &tree {
-            TileTree::Pruned(v) => {
-                Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64, loose_bound: v.loose_bound }
-            }
-            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64, loose_bound: p.loose_bound },
+            TileTree::Pruned(v) => Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64 },
+            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64 },
         };
         if march_s.cone {
             let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
@@ -374,11 +370,7 @@ fn march_tile<T: Real>(
         dist: tree.dist,
         single: tree.single,
         origin: band.origin,
-        // A tile whose pruned tree has no warp or loose scale left may converge without crossing.
-        params: &MarchParams {
-            loose_bound: tree.loose_bound && band.packets.params.loose_bound,
-            ..*band.packets.params
-        },
+        params: band.packets.params,
         strategy,
     };
     let cost = marcher.march(b, rays);

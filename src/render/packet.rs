@@ -97,7 +97,12 @@ pub(crate) fn shade_packet<T: Real>(
         let mut nrm = V3::<T>::splat(DVec3::ZERO);
         if ctx.normals {
             let (n, e) = normal(dist, pos, &p.scene.normals);
-            nrm = n;
+            // With refinement a hit is where the ray enters the solid, so the surface's normal
+            // there never faces away; where the gradient does (a crossing at the rim of a sheet
+            // thinner than the stencil, whose gradient is the far face's) it is turned around.
+            // The article's hits (`d < ε`, outside) keep the gradient: beside a silhouette it
+            // does face away, and the article shades it so.
+            nrm = if ctx.params.refine { V3::select(n.dot(dir).gt(T::zero()), -n, n) } else { n };
             stats.sdf_evals += e as u64 * T::LANES as u64;
             clock.lap(stats, Phase::Normals);
         }

@@ -57,9 +57,6 @@ pub struct Prepared<T: Real> {
     /// Whether the tree is 1-Lipschitz (see [`Sdf::lipschitz`]): shadow rays then step over
     /// open-space samples whose outcome that bound already decides.
     pub lipschitz: bool,
-    /// Whether the tree's bound can be loose ([`Sdf::has_loose_bound`]): a hit is then a crossing,
-    /// never a small distance alone.
-    pub loose_bound: bool,
     /// The compiled tree (simplified, camera-relative).
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
@@ -198,7 +195,6 @@ impl<T: Real> Prepared<T> {
             cull: true,
             nodes: tree.node_count(),
             lipschitz: tree.lipschitz() <= 1.0,
-            loose_bound: tree.has_loose_bound(),
             effects_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),

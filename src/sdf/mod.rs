@@ -295,17 +295,6 @@ impl Sdf {
             _ => false,
         }
     }
-    /// Whether some node's bound can lie far below the distance: a twist or a bend (their
-    /// correction divides by a Jacobian bound that grows with the radius), or a non-uniform scale
-    /// of anything but a sphere, an ellipsoid or a box (the min-factor bound). Where none is, the
-    /// bound's gradient is near 1 close to every surface, and marching need not measure it.
-    pub fn has_loose_bound(&self) -> bool {
-        match self.node() {
-            Node::Twist { .. } | Node::Bend { .. } => true,
-            Node::ScaleXyz { child, s } => domain::scaled_primitive(child, *s).is_none(),
-            _ => self.children().iter().any(|c| c.has_loose_bound()),
-        }
-    }
     /// The Lipschitz constant this node guarantees for its output, given its children's. Every
     /// correction in octomarch keeps this at most 1, which is what makes sphere tracing safe.
     ///

@@ -137,8 +137,8 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
             var advance: f32 = w * d;
             var aside: bool = false;
             if (REFINE) {
-                // Where the bound can be loose a hit is a crossing (state::CONVERGED).
-                let close: bool = ok && (d < 0.0 || (!LOOSE_BOUND && d < eps * CONVERGED));
+                // A hit is inside, and only inside (LaneState::step).
+                let close: bool = ok && d < 0.0;
                 let probed: bool = ok && probing;
                 let looked: bool = ok && looking;
                 let look_hit: bool = looked && close;
@@ -176,13 +176,13 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let dip: f32 = min(max(probe_from + (hi - probe_from) * share, probe_from + probe_d), hi - d_hi);
                 let to_gap: f32 = dip - t;
                 let plain: bool = ok && !looked && !crossed && !gap;
-                let converged: bool = plain && close;
-                h = look_hit || crossed || converged;
+                let inside: bool = plain && close;
+                h = look_hit || crossed || inside;
                 if (h) {
                     // One sphere step on from where the hit's distance was read (LaneState's).
                     t = select(t, probe_from, crossed) + select(d, probe_d, crossed);
                 }
-                let probe: bool = plain && !converged && d < eps;
+                let probe: bool = plain && !inside && d < eps;
                 let back: f32 = look_from - t;
                 let into_gap: bool = gap || look_on;
                 looking = into_gap;
@@ -444,7 +444,9 @@ fn render_pixel(x: f32, y: f32, res: vec2<f32>) -> Pixel {
         let p: vec3<f32> = dir * m.t;
         var n: vec3<f32> = vec3(0.0);
         if (NEEDS_NORMALS) {
-            n = normal_at(p);
+            // Facing the ray where hits are crossings, as shade_packet's.
+            let g: vec3<f32> = normal_at(p);
+            n = select(g, -g, REFINE && dot(g, dir) > 0.0);
         }
         let c: vec3<f32> = hit_colour(p, n, m.t);
         if (!(is_nan(c.x) || is_nan(c.y) || is_nan(c.z))) {

@@ -84,11 +84,10 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
     let mut s = String::new();
     let fog = l.fog.filter(|_| view == View::Color);
     let needs_normals = matches!(view, View::Normals | View::Shadows) || (view == View::Color && needs_normals);
-    let consts: [(&str, &str, String); 13] = [
+    let consts: [(&str, &str, String); 12] = [
         ("OVER_RELAX", "bool", (m.omega > 1.0).to_string()),
         ("CAP_BEST", "bool", (m.step_cap == StepCap::Best).to_string()),
         ("REFINE", "bool", m.refine.to_string()),
-        ("LOOSE_BOUND", "bool", tree.has_loose_bound().to_string()),
         ("GRAZING_CHECK", "u32", format!("{}u", m.grazing_check())),
         ("NORMALS_TETRA", "bool", (scene.normals.mode == NormalMode::Tetra).to_string()),
         ("NEEDS_NORMALS", "bool", needs_normals.to_string()),
