@@ -40,7 +40,8 @@ pub struct MarchParams<T> {
     pub max_steps: u32,
     /// What a lane still marching at the cap becomes.
     pub step_cap: StepCap,
-    /// One more sphere-tracing step after a hit.
+    /// Hits are crossings ([`MarchSettings::refine`]), each placed one sphere step on, onto the
+    /// surface. Off: the article's `d < ε`.
     pub refine: bool,
     /// Bisection iterations on the sign change after a hit (the reference's; 0 = none).
     pub bisect: u32,

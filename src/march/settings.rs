@@ -38,9 +38,9 @@ pub struct MarchSettings {
     pub omega: f64,
     /// What a ray still marching at the step cap becomes.
     pub step_cap: StepCap,
-    /// Hits are crossings, confirmed by a probe past the surface (see [`PROBE`](super::PROBE)),
-    /// and each takes one more sphere-tracing step onto the surface. Off: the article's hit
-    /// test, `d < ε`.
+    /// Hits are crossings, points inside the solid, found by probes past the surface (see
+    /// [`PROBE`](super::PROBE)); each is placed one sphere step on from the point whose distance
+    /// decided it, onto the surface. Off: the article's hit test, `d < ε`.
     pub refine: bool,
     /// Start every ray where the cone of its 8×8-pixel sub-tile stopped (not in the article).
     pub cone: bool,

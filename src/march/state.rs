@@ -188,7 +188,8 @@ impl<T: Real> LaneState<T> {
     /// [`PROBE`]), a look that does, or an ordinary point that does. Otherwise advance by `ω·d`,
     /// a miss once `t ≥ t1`. With ω > 1 (Enhanced Sphere Tracing, Keinert et al. 2014) a step
     /// that overshot — the unbounding spheres of two consecutive points no longer overlap — is
-    /// undone back to the last safe point and that lane continues with ω = 1.
+    /// undone back to the last safe point and that lane continues with ω = 1. A refined hit's
+    /// `t` is one sphere step on from the point whose distance decided it, on the surface.
     // Always inlined: called out of line (LLVM's choice once the look's share made it larger)
     // the lane state goes through memory every step; Part 6 at 1080p measured 0.79-0.90x.
     #[inline(always)]
@@ -250,8 +251,7 @@ impl<T: Real> LaneState<T> {
         // A look that finds the surface is a hit there.
         let look_hit = looked & close;
         let look_miss = looked & !close;
-        // A probe inside (or all but on) the surface: a crossing, the hit is where it was taken
-        // from.
+        // A probe inside the surface: a crossing, the hit is where it was taken from.
         let crossed = probed & close;
         // A probe outside whose unbounding sphere and its origin's leave a gap: something may lie
         // between (a sheet thinner than the probe's reach, a surface the distance only touches,
@@ -302,8 +302,8 @@ impl<T: Real> LaneState<T> {
         let inside = plain & close;
         let h = look_hit | crossed | inside;
         // The hit goes one sphere step on from where its distance was read (a crossing's from
-        // the probe's origin), onto the surface, or back onto it from inside: the step that
-        // refinement would take, without evaluating the distance there again.
+        // the probe's origin), onto the surface, or back onto it from inside; that distance is
+        // at hand, so placing the hit costs no evaluation.
         let (at, d_at) = (T::select(crossed, self.probe_from, self.t), T::select(crossed, self.probe_d, d));
         self.t = T::select(h, at + d_at, self.t);
         let probe = plain & !inside & d.lt(eps);
