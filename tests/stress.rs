@@ -62,6 +62,22 @@ fn every_stress_scene_renders_cleanly_within_its_bound() {
     }
 }
 
+/// A camera inside a solid sees it at depth 0, from the fast path and the reference alike: the
+/// hit is where the rays start, not the solid's surface behind the camera (session 13's step
+/// back from inside put it there, at depth −3).
+#[test]
+fn a_camera_inside_a_solid_sees_it_at_depth_zero() {
+    let path = format!("{}/scenes/stress/inside_solid.rhai", env!("CARGO_MANIFEST_DIR"));
+    let scene = load_scene(&path, 0.0).unwrap();
+    let opts = RenderOptions::new(64, 36).with_outputs(Outputs::ALL);
+    for (how, frame) in [("fast path", render(&scene, &opts)), ("reference", render_reference(&scene, &opts))] {
+        assert_eq!(frame.stats.hits, 64 * 36, "{how}: every ray hits");
+        let (lo, hi) =
+            frame.depth.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &d| (lo.min(d), hi.max(d)));
+        assert!(lo == 0.0 && hi == 0.0, "{how}: depths from {lo} to {hi}");
+    }
+}
+
 /// The same nut and camera at the origin and 1e5 units away give the same picture.
 #[test]
 fn far_scene_looks_like_the_same_scene_at_the_origin() {

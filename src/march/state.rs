@@ -303,9 +303,12 @@ impl<T: Real> LaneState<T> {
         let h = look_hit | crossed | inside;
         // The hit goes one sphere step on from where its distance was read (a crossing's from
         // the probe's origin), onto the surface, or back onto it from inside; that distance is
-        // at hand, so placing the hit costs no evaluation.
+        // at hand, so placing the hit costs no evaluation. A ray that starts inside (a camera in
+        // a solid) is hit where it starts: the solid's surface behind that point is not on the
+        // ray's interval (stepping back put it behind the camera, at negative depth).
+        let started_inside = inside & self.steps.le(T::one());
         let (at, d_at) = (T::select(crossed, self.probe_from, self.t), T::select(crossed, self.probe_d, d));
-        self.t = T::select(h, at + d_at, self.t);
+        self.t = T::select(h, at + T::select(started_inside, T::zero(), d_at), self.t);
         let probe = plain & !inside & d.lt(eps);
         let back = self.look_from - self.t;
         let into_gap = gap | look_on;

@@ -179,8 +179,10 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let inside: bool = plain && close;
                 h = look_hit || crossed || inside;
                 if (h) {
-                    // One sphere step on from where the hit's distance was read (LaneState's).
-                    t = select(t, probe_from, crossed) + select(d, probe_d, crossed);
+                    // One sphere step on from where the hit's distance was read, none for a ray
+                    // that starts inside (LaneState's).
+                    let started_inside: bool = inside && steps <= 1.0;
+                    t = select(t, probe_from, crossed) + select(select(d, probe_d, crossed), 0.0, started_inside);
                 }
                 let probe: bool = plain && !inside && d < eps;
                 let back: f32 = look_from - t;
