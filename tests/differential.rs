@@ -329,3 +329,17 @@ fn fuzz_finding_a_sphere_minus_a_slightly_larger_one() {
         0xa0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02, 0x64, 0x02, 0x14,
     ]);
 }
+
+/// The `differential` fuzz target's thirteenth finding (13 bytes, 2026-12-17, session 14, after
+/// about 3 400 inputs of a second 10-minute run on the final code; the first run, 12 498 inputs,
+/// was clean): 5 cm spheres and a flat box under a bend of −2, a twist of −3 and a bend of −2,
+/// drawn out into filaments, 0.425 % (the same with or without session 14's fix of rays that
+/// start inside). Not analysed yet; kept as a failing case: `cargo test --release --test
+/// differential -- --ignored`.
+#[test]
+#[ignore = "known failure: filaments under bend, twist and bend (fuzz finding 13)"]
+fn fuzz_finding_spheres_and_a_flat_box_under_bend_twist_bend() {
+    octomarch::fuzzing::differential::differential_property(&[
+        0x29, 0x28, 0x2b, 0x29, 0x29, 0x2b, 0x0e, 0x0e, 0x27, 0x0a, 0x41, 0x41, 0xc2,
+    ]);
+}
