@@ -193,7 +193,7 @@ pub use lanes::{MAX_LANES, Pair, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, sim
 pub use camera::{LaneRays, RayGen};
 pub use march::{
     BATCH, CAP_HIT_FACTOR, CONVERGED, EpsilonMode, GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, MarchParams,
-    MarchSettings, PROBE, PROBE_MAX, RayBatch, SettingsError, StepCap, Strategy, TileCost, TileMarcher,
+    MarchSettings, NARROW, PROBE, PROBE_MAX, RayBatch, SettingsError, StepCap, Strategy, TileCost, TileMarcher,
 };
 pub use shade::{AO_REACH, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, penumbra_reference, soft_shadow};
 

@@ -333,8 +333,13 @@ fn fuzz_finding_a_sphere_minus_a_slightly_larger_one() {
 /// The `differential` fuzz target's thirteenth finding (13 bytes, 2026-12-17, session 14, after
 /// about 3 400 inputs of a second 10-minute run on the final code; the first run, 12 498 inputs,
 /// was clean): 5 cm spheres and a flat box under a bend of −2, a twist of −3 and a bend of −2,
-/// drawn out into filaments, 0.425 % (the same with or without session 14's fix of rays that
-/// start inside). Not analysed yet; kept as a failing case: `cargo test --release --test
+/// drawn out into sheets 1e-6 thick (bound units) that the rays cross along 0.02–0.08 ε(t),
+/// 0.425 % (the same with or without session 14's fix of rays that start inside). The rays'
+/// looks converged on the sheet's near side while the crossing lay just beyond, and the ray then
+/// probed on with its built-up reach (2–4 ε) past it; probing on from the shortest reach after
+/// such a give-up (`NARROW`, session 15) takes it to 0.154 %. Bracketing the dip instead
+/// (golden-section looks, or looks at the zero of the line through the lowest point) fixed the
+/// traced pixels but made others worse. Kept as a failing case: `cargo test --release --test
 /// differential -- --ignored`.
 #[test]
 #[ignore = "known failure: filaments under bend, twist and bend (fuzz finding 13)"]

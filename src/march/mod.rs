@@ -17,7 +17,9 @@ pub use stream::march_stream;
 pub use tile::{Strategy, TileCost, TileMarcher};
 
 use state::LaneState;
-pub use state::{CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, PROBE, PROBE_MAX};
+pub use state::{
+    CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE, PROBE_MAX,
+};
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};

@@ -51,6 +51,12 @@ pub const LOOKS_PER_PROBE_REACH: f64 = 1.0 / 2.0;
 /// under a cap of this many steps while rays that crawl along loose bounds get the whole cap.
 pub const GRAZING_CHECK: u32 = 512;
 
+/// With refinement on, a ray whose looks into a gap gave up closer than this many hit thresholds
+/// ε(t) to a surface probes on from the shortest reach, [`PROBE`]: it has found a narrow dip it
+/// could not resolve (a sheet 1e-6 thick under bends and a twist, crossed along 0.02–0.08 ε(t)),
+/// and a probe of the reach it had built up (up to [`PROBE_MAX`]) would pass the dip's far side.
+pub const NARROW: f64 = 1.0 / 32.0;
+
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LaneState<T: Real> {
@@ -326,7 +332,12 @@ impl<T: Real> LaneState<T> {
         let step =
             T::select(into_gap, to_gap, T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)));
         let doubled = (self.reach + self.reach).min(T::splat(PROBE_MAX));
-        self.reach = T::select(probe, doubled, T::select(gap | look_miss, self.reach, T::splat(PROBE)));
+        // A ray whose looks gave up on a narrow dip (the gap's far end, where it goes back to,
+        // closer than ε/32) probes on from the shortest reach: the dip's far face is likely
+        // within a fraction of ε, which longer probes and their looks pass over.
+        let given_up = look_miss & !look_on & self.look_d.lt(eps * T::splat(NARROW));
+        let kept = (gap | look_miss) & !given_up;
+        self.reach = T::select(probe, doubled, T::select(kept, self.reach, T::splat(PROBE)));
         (h, step, aside)
     }
 

@@ -2,7 +2,7 @@
 // each the shader twin of the CPU's code for one lane (src/march/state.rs, src/shade). The scene's
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
 // generated in front of this file, and so are the march's rule constants (PROBE, PROBE_MAX,
-// CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written
+// CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, NARROW, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written
 // from Rust). Points are relative to the camera's eye, which is the origin.
 
 // What a march found (march::MarchResult for one ray).
@@ -202,7 +202,9 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 aside = probe || gap || look_miss;
                 advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, into_gap);
                 let doubled: f32 = min(reach + reach, PROBE_MAX);
-                reach = select(select(PROBE, reach, gap || look_miss), doubled, probe);
+                // Looks that gave up on a narrow dip: probe on from the shortest reach (NARROW).
+                let given_up: bool = look_miss && !look_on && look_d < eps * NARROW;
+                reach = select(select(PROBE, reach, (gap || look_miss) && !given_up), doubled, probe);
             } else {
                 h = ok && d < eps;
             }

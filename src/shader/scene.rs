@@ -5,7 +5,7 @@
 
 use super::numbers::{Numbers, literal};
 use super::tree::TreeCode;
-use crate::march::{CAP_HIT_FACTOR, CONVERGED, LOOKS_PER_PROBE_REACH, MORE_LOOKS, PROBE, PROBE_MAX, StepCap};
+use crate::march::{CAP_HIT_FACTOR, CONVERGED, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE, PROBE_MAX, StepCap};
 use crate::render::View;
 use crate::scene::Scene;
 use crate::sdf::{Material, Sdf, relocate, simplify};
@@ -108,6 +108,7 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
         ("CONVERGED", CONVERGED),
         ("MORE_LOOKS", MORE_LOOKS),
         ("LOOKS_PER_PROBE_REACH", LOOKS_PER_PROBE_REACH),
+        ("NARROW", NARROW),
         ("CAP_HIT_FACTOR", CAP_HIT_FACTOR),
         ("EPS_FLOOR", 8.0 * f32::EPSILON as f64),
     ];
