@@ -348,3 +348,17 @@ fn fuzz_finding_spheres_and_a_flat_box_under_bend_twist_bend() {
         0x29, 0x28, 0x2b, 0x29, 0x29, 0x2b, 0x0e, 0x0e, 0x27, 0x0a, 0x41, 0x41, 0xc2,
     ]);
 }
+
+/// The `differential` fuzz target's fourteenth finding (14 bytes, 2026-12-17, session 15, after
+/// about 3 800 inputs of a 10-minute run, 2 478 of them the corpus replayed): a box and spheres
+/// under four bends, 0.116 % (0.154 % on session 14's code, so not new). Its rays are the
+/// thirteenth's: a look lands within ε/32 beside a sheet crossed along a fraction of ε and the
+/// looks on go to the wrong side (the distance along the ray is a V with slopes 0.11 and 0.06, so
+/// which end reads less does not tell where the dip is). Kept as a failing case.
+#[test]
+#[ignore = "known failure: a box and spheres under four bends (fuzz finding 14)"]
+fn fuzz_finding_a_box_and_spheres_under_four_bends() {
+    octomarch::fuzzing::differential::differential_property(&[
+        0x55, 0x55, 0x55, 0x55, 0xf1, 0x35, 0xbd, 0xcb, 0xb9, 0xaa, 0xaa, 0xaa, 0x3d, 0x57,
+    ]);
+}
