@@ -337,7 +337,8 @@ fn fuzz_finding_a_sphere_minus_a_slightly_larger_one() {
 /// 0.425 % (the same with or without session 14's fix of rays that start inside). The rays'
 /// looks converged on the sheet's near side while the crossing lay just beyond, and the ray then
 /// probed on with its built-up reach (2–4 ε) past it; probing on from the shortest reach after
-/// such a give-up (`NARROW`, session 15) takes it to 0.154 %. Bracketing the dip instead
+/// such a give-up (`NARROW`, session 15) takes it to 0.154 %, and one look past the gap's far end
+/// first to 0.116 %. Bracketing the dip instead
 /// (golden-section looks, or looks at the zero of the line through the lowest point) fixed the
 /// traced pixels but made others worse. Kept as a failing case: `cargo test --release --test
 /// differential -- --ignored`.
@@ -351,7 +352,8 @@ fn fuzz_finding_spheres_and_a_flat_box_under_bend_twist_bend() {
 
 /// The `differential` fuzz target's fourteenth finding (14 bytes, 2026-12-17, session 15, after
 /// about 3 800 inputs of a 10-minute run, 2 478 of them the corpus replayed): a box and spheres
-/// under four bends, 0.116 % (0.154 % on session 14's code, so not new). Its rays are the
+/// under four bends, 0.116 % (0.154 % on session 14's code, so not new; 0.116 % with the look
+/// past the far end too). Its rays are the
 /// thirteenth's: a look lands within ε/32 beside a sheet crossed along a fraction of ε and the
 /// looks on go to the wrong side (the distance along the ray is a V with slopes 0.11 and 0.06, so
 /// which end reads less does not tell where the dip is). Kept as a failing case.

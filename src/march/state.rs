@@ -52,9 +52,11 @@ pub const LOOKS_PER_PROBE_REACH: f64 = 1.0 / 2.0;
 pub const GRAZING_CHECK: u32 = 512;
 
 /// With refinement on, a ray whose looks into a gap gave up closer than this many hit thresholds
-/// ε(t) to a surface probes on from the shortest reach, [`PROBE`]: it has found a narrow dip it
-/// could not resolve (a sheet 1e-6 thick under bends and a twist, crossed along 0.02–0.08 ε(t)),
-/// and a probe of the reach it had built up (up to [`PROBE_MAX`]) would pass the dip's far side.
+/// ε(t) to a surface has found a narrow dip it could not resolve (a sheet 1e-6 thick under bends
+/// and a twist, crossed along 0.02–0.08 ε(t)): it takes one more look just past the gap's far end
+/// (where the line through the gap's ends reaches zero), and then probes on from the shortest
+/// reach, [`PROBE`]; a probe of the reach it had built up (up to [`PROBE_MAX`]) would pass the
+/// dip's far side.
 pub const NARROW: f64 = 1.0 / 32.0;
 
 /// Where each lane's ray stands.
@@ -95,6 +97,8 @@ pub(crate) struct LaneState<T: Real> {
     looking: T::Mask,
     look_from: T,
     look_d: T,
+    /// Lanes whose look lies past the gap's far end (see `resolve_gap`).
+    beyond: T::Mask,
     /// Further looks the ray may still take (see [`MORE_LOOKS`]).
     looks_left: T,
 }
@@ -150,6 +154,7 @@ impl<T: Real> LaneState<T> {
             looking: T::mask_splat(false),
             look_from: t0,
             look_d: T::zero(),
+            beyond: T::mask_splat(false),
             looks_left: T::splat(MORE_LOOKS),
         }
     }
@@ -182,6 +187,7 @@ impl<T: Real> LaneState<T> {
             self.reach = T::select(fresh, T::splat(PROBE), self.reach);
             self.probe_d = T::select(fresh, zero, self.probe_d);
             self.looking = self.looking & !fresh;
+            self.beyond = self.beyond & !fresh;
             self.look_from = T::select(fresh, t0, self.look_from);
             self.look_d = T::select(fresh, zero, self.look_d);
             self.looks_left = T::select(fresh, T::splat(MORE_LOOKS), self.looks_left);
@@ -229,7 +235,7 @@ impl<T: Real> LaneState<T> {
             // Most steps no lane stands at a probe or a look: those take the ordinary rules
             // alone, with the probe and look masks known false (the selects fold away).
             if T::any(ok & (self.probing | self.looking)) {
-                let ends = self.resolve_gap(d, ok, close, near);
+                let ends = self.resolve_gap(d, ok, close, near, eps);
                 self.refined_step(d, ok, close, eps, ends)
             } else {
                 self.refined_step(d, ok, close, eps, GapEnds::none())
@@ -251,7 +257,7 @@ impl<T: Real> LaneState<T> {
     /// surface, which leave a gap to look into and where, which look on. Updates the probe's and
     /// the look's ends and the looks left.
     #[inline(always)]
-    fn resolve_gap(&mut self, d: T, ok: T::Mask, close: T::Mask, near: T::Mask) -> GapEnds<T> {
+    fn resolve_gap(&mut self, d: T, ok: T::Mask, close: T::Mask, near: T::Mask, eps: T) -> GapEnds<T> {
         let zero = T::zero();
         let (probed, looked) = (ok & self.probing, ok & self.looking);
         // A look that finds the surface is a hit there.
@@ -270,7 +276,8 @@ impl<T: Real> LaneState<T> {
         // part whose far end reads the smaller distance (where the distance falls, towards the
         // dip), if that part is still open, else the other if it is. Looking on after the look
         // makes it the safe point. Otherwise the ray goes back to the probe and marches on.
-        let more = look_miss & self.looks_left.ge(T::one()) & near;
+        let was_beyond = looked & self.beyond;
+        let more = look_miss & !was_beyond & self.looks_left.ge(T::one()) & near;
         let after_open = (d + self.look_d).lt(self.look_from - self.t);
         let towards_after = after_open & self.look_d.lt(self.probe_d);
         let before = more & before_open & !towards_after;
@@ -280,6 +287,17 @@ impl<T: Real> LaneState<T> {
         self.probe_from = T::select(after, self.t, self.probe_from);
         self.probe_d = T::select(after, d, self.probe_d);
         let look_on = before | after;
+        // Looks that give up where the gap's far end reads less than ε/32 have closed in on it
+        // from one side while the sheet may lie just past it: one look past the far end, where
+        // the line through the gap's two ends (by now both on the near face's slope) reaches
+        // zero, a quarter on. Its miss goes back to the far end (it is not a look on).
+        let (lo, d_lo, hi, d_hi) = (self.probe_from, self.probe_d, self.look_from, self.look_d);
+        let run = (d_hi * (hi - lo) / (d_lo - d_hi).max(T::splat(1e-30)) * T::splat(1.25)).max(d_hi);
+        let past_at = hi + run;
+        let narrow = d_hi.lt(eps * T::splat(NARROW)) & d_lo.gt(d_hi);
+        let past = look_miss & !look_on & !was_beyond & narrow & self.looks_left.ge(T::one()) & past_at.lt(self.t1);
+        self.beyond = past;
+        let look_on = look_on | past;
         self.looks_left = T::select(look_on, self.looks_left - T::one(), self.looks_left);
         // Where the (part of the) gap between the safe point and its far end is crossed if the
         // distance falls and rises there at one rate: a sheet the ray passes through reads
@@ -294,6 +312,7 @@ impl<T: Real> LaneState<T> {
         let share = T::select(sum.gt(zero), d_lo / sum.max(T::splat(1e-30)), T::splat(0.5));
         let share = share.max(T::splat(0.25)).min(T::splat(0.75));
         let dip = (lo + (hi - lo) * share).max(lo + d_lo).min(hi - d_hi);
+        let dip = T::select(past, past_at, dip);
         GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, to_gap: dip - self.t }
     }
 

@@ -106,6 +106,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     var look_from: f32 = t0;
     var look_d: f32 = 0.0;
     var looks_left: f32 = MORE_LOOKS;
+    var beyond: bool = false;
     let max_steps: u32 = u32(c_max_steps());
     var n: u32 = 0u;
     // Stepping stops for a grazing check or the cap, both handled below, so the tree's code
@@ -148,7 +149,8 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let gap: bool = probed && !crossed && probe_d + d < span;
                 // A look that missed within ε/8 looks on, into the part of the gap towards its
                 // nearer end if that is open, else the other (LaneState::resolve_gap).
-                let more: bool = look_miss && looks_left >= 1.0 && d < eps * CONVERGED;
+                let was_beyond: bool = looked && beyond;
+                let more: bool = look_miss && !was_beyond && looks_left >= 1.0 && d < eps * CONVERGED;
                 let before_open: bool = probe_d + d < span;
                 let after_open: bool = d + look_d < look_from - t;
                 let towards_after: bool = after_open && look_d < probe_d;
@@ -162,7 +164,13 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     probe_from = t;
                     probe_d = d;
                 }
-                let look_on: bool = before || after;
+                // Looks that give up with the far end within ε/32: one look past it, where the line
+                // through the gap's ends reaches zero, a quarter on (LaneState::resolve_gap).
+                let slope_run: f32 = max(look_d * (look_from - probe_from) / max(probe_d - look_d, 1e-30) * 1.25, look_d);
+                let past_at: f32 = look_from + slope_run;
+                let past: bool = look_miss && !(before || after) && !was_beyond && look_d < eps * NARROW && probe_d > look_d && looks_left >= 1.0 && past_at < t1;
+                beyond = past;
+                let look_on: bool = before || after || past;
                 if (look_on) {
                     looks_left = looks_left - 1.0;
                 }
@@ -174,7 +182,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let sum: f32 = probe_d + d_hi;
                 let share: f32 = clamp(select(0.5, probe_d / max(sum, 1e-30), sum > 0.0), 0.25, 0.75);
                 let dip: f32 = min(max(probe_from + (hi - probe_from) * share, probe_from + probe_d), hi - d_hi);
-                let to_gap: f32 = dip - t;
+                let to_gap: f32 = select(dip, past_at, past) - t;
                 let plain: bool = ok && !looked && !crossed && !gap;
                 let inside: bool = plain && close;
                 h = look_hit || crossed || inside;
