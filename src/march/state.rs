@@ -290,7 +290,7 @@ impl<T: Real> LaneState<T> {
         // Looks that give up where the gap's far end reads less than ε/32 have closed in on it
         // from one side while the sheet may lie just past it: one look past the far end, where
         // the line through the gap's two ends (by now both on the near face's slope) reaches
-        // zero, a quarter on. Its miss goes back to the far end (it is not a look on).
+        // zero, a quarter on. That look does not look on: a miss goes straight back to the far end.
         let (lo, d_lo, hi, d_hi) = (self.probe_from, self.probe_d, self.look_from, self.look_d);
         let run = (d_hi * (hi - lo) / (d_lo - d_hi).max(T::splat(1e-30)) * T::splat(1.25)).max(d_hi);
         let past_at = hi + run;
