@@ -364,3 +364,17 @@ fn fuzz_finding_a_box_and_spheres_under_four_bends() {
         0x55, 0x55, 0x55, 0x55, 0xf1, 0x35, 0xbd, 0xcb, 0xb9, 0xaa, 0xaa, 0xaa, 0x3d, 0x57,
     ]);
 }
+
+/// The `differential` fuzz target's fifteenth finding (15 bytes, 2026-12-18, session 15, after
+/// about 8 300 inputs of a 10-minute run on the final code, 2 553 of them the corpus replayed):
+/// a shell of a bend of a twist of a repetition of a twisted 5 cm sphere, 0.424 % (1.27 % with
+/// session 14's rules, so not new): rays that crawl 800 steps and miss where the reference, after
+/// about 950, hits at t = 96–100, just inside the far clip. Not analysed yet; kept as a failing
+/// case.
+#[test]
+#[ignore = "known failure: a shell of warped repeated spheres hit at the far clip (fuzz finding 15)"]
+fn fuzz_finding_a_shell_of_warped_repeated_spheres_at_the_far_clip() {
+    octomarch::fuzzing::differential::differential_property(&[
+        0xc1, 0x29, 0x28, 0x0e, 0x80, 0x00, 0x00, 0x00, 0x28, 0x00, 0xd8, 0x99, 0x3f, 0x29, 0x08,
+    ]);
+}
