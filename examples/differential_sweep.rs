@@ -32,18 +32,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         if m > 0.001 {
             println!(
-                "seed {seed}: {:.3} % ({} reference-unresolved, {} ambiguous, {} missed), {per_ray:.1} steps/ray",
+                "seed {seed}: {:.3} % ({} reference-unresolved, {} ambiguous, {} missed, {} finer than f32), {per_ray:.1} steps/ray",
                 m * 100.0,
                 e.reference_exhausted,
                 e.reference_ambiguous,
-                e.reference_missed
+                e.reference_missed,
+                e.reference_below_f32
             );
         } else if raw > 0.001 {
             println!(
-                "seed {seed}: {:.3} % counting the {} ambiguous pixels and the {} the reference missed",
+                "seed {seed}: {:.3} % counting the {} ambiguous pixels, the {} the reference missed and the {} finer than f32",
                 raw * 100.0,
                 e.reference_ambiguous,
-                e.reference_missed
+                e.reference_missed,
+                e.reference_below_f32
             );
         }
     }

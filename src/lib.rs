@@ -192,8 +192,9 @@ pub use lanes::{MAX_LANES, Pair, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, sim
 // 3. Packets of rays: generation and sphere tracing.
 pub use camera::{LaneRays, RayGen};
 pub use march::{
-    BATCH, CAP_HIT_FACTOR, CONVERGED, EpsilonMode, GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, MarchParams,
-    MarchSettings, NARROW, PROBE, PROBE_MAX, RayBatch, SettingsError, StepCap, Strategy, TileCost, TileMarcher,
+    BATCH, CAP_HIT_FACTOR, CONVERGED, EpsilonMode, FINE_SLOPE, FINE_STEP, GRAZING_CHECK, LOOKS_PER_PROBE_REACH,
+    MORE_LOOKS, MarchParams, MarchSettings, NARROW, PROBE, PROBE_MAX, RayBatch, SettingsError, StepCap, Strategy,
+    TileCost, TileMarcher,
 };
 pub use shade::{AO_REACH, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, penumbra_reference, soft_shadow};
 
@@ -214,8 +215,8 @@ pub use window::{Orbit, WINDOW_KEYS, WindowConfig, WindowError, WindowReport, di
 pub use quality::plot_pareto;
 pub use quality::{
     AMBIGUITY_TURN, CONFIRM_SPAN, CheckReport, ErrorReport, NodeFindings, ParetoPoint, REFERENCE_FIRST_STEPS,
-    REFERENCE_MAX_STEPS, ambiguous_pixels, check, compare, compare_resolved, confirmed_hits, error_image, pareto_front,
-    reference_settings, render_reference, settings_grid, shadow_psnr, sweep,
+    REFERENCE_MAX_STEPS, ambiguous_pixels, below_f32, check, compare, compare_resolved, confirmed_hits, error_image,
+    pareto_front, reference_settings, render_reference, settings_grid, shadow_psnr, sweep,
 };
 
 /// Re-exported so library users build vectors with the same type the API takes.

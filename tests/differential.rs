@@ -139,6 +139,39 @@ fn a_thin_sheet_seen_face_on_is_not_excused() {
     assert_eq!(e.hit_mismatch_resolved, 1.0);
 }
 
+/// A crossing the f32 tree cannot show is counted apart (`reference_below_f32`), and only such a
+/// one: a slab 1e-8 thick, whose two faces' offsets round to the same f32 (so the f32 tree is
+/// |z − c| ≥ 0 everywhere), missed by a frame where the reference hits it; and a slab 1e-3 thick,
+/// which f32 shows, missed the same way.
+#[test]
+fn a_crossing_finer_than_f32_is_counted_apart() {
+    use octomarch::{Camera, DVec3, Frame, Outputs, RenderOptions, Scene, below_f32, plane};
+    let (w, h) = (16, 9);
+    let opts = RenderOptions::new(w, h).with_outputs(Outputs::ALL);
+    for (thickness, invisible) in [(1e-8, true), (1e-3, false)] {
+        let front = plane(DVec3::Z, -20.1).expect("a plane");
+        let back = plane(-DVec3::Z, 20.1 + thickness).expect("a plane");
+        let mut scene = Scene::new(front.intersect(&back));
+        scene.camera = Camera::look_at(DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0), 40.0);
+        let rays = scene.camera.rays(w, h);
+        let mut reference = Frame::new(w, h);
+        reference.depth = (0..w * h)
+            .map(|i| {
+                let dir = rays.dir((i % w) as f64, (i / w) as f64);
+                (-(20.1 + thickness / 2.0) / dir.z) as f32
+            })
+            .collect();
+        let mut blind = Frame::new(w, h);
+        blind.depth = vec![f32::INFINITY; (w * h) as usize];
+        let all: Vec<usize> = (0..(w * h) as usize).collect();
+        let excused = below_f32(&scene, &opts, &blind, &reference, &all).len();
+        assert_eq!(excused, if invisible { all.len() } else { 0 }, "slab {thickness}");
+        let e = octomarch::compare_resolved(&scene, &opts, &blind, &reference);
+        assert_eq!(e.reference_below_f32 as usize, excused);
+        assert_eq!(e.hit_mismatch_resolved, if invisible { 0.0 } else { 1.0 }, "slab {thickness}");
+    }
+}
+
 /// A hit is confirmed where the f64 tree is inside near it on the pixel's ray: a hit on the
 /// sphere is, a made-up hit in the sky in front of it is not.
 #[test]
@@ -331,19 +364,15 @@ fn fuzz_finding_a_sphere_minus_a_slightly_larger_one() {
 }
 
 /// The `differential` fuzz target's thirteenth finding (13 bytes, 2026-12-17, session 14, after
-/// about 3 400 inputs of a second 10-minute run on the final code; the first run, 12 498 inputs,
-/// was clean): 5 cm spheres and a flat box under a bend of −2, a twist of −3 and a bend of −2,
-/// drawn out into sheets 1e-6 thick (bound units) that the rays cross along 0.02–0.08 ε(t),
-/// 0.425 % (the same with or without session 14's fix of rays that start inside). The rays'
-/// looks converged on the sheet's near side while the crossing lay just beyond, and the ray then
-/// probed on with its built-up reach (2–4 ε) past it; probing on from the shortest reach after
-/// such a give-up (`NARROW`, session 15) takes it to 0.154 %, and one look past the gap's far end
-/// first to 0.116 %. Bracketing the dip instead
-/// (golden-section looks, or looks at the zero of the line through the lowest point) fixed the
-/// traced pixels but made others worse. Kept as a failing case: `cargo test --release --test
-/// differential -- --ignored`.
+/// about 3 400 inputs of a 10-minute run): 5 cm spheres and a flat box under a bend of −2, a
+/// twist of −3 and a bend of −2, drawn out into sheets 1e-6 thick (bound units) that the rays
+/// cross along 0.02–0.08 ε(t), 0.425 %. The rays' looks converged on the sheet's near side while
+/// the crossing lay just beyond, and the ray then probed on with its built-up reach (2–4 ε) past
+/// it. Probing on from the shortest reach after such a give-up (`NARROW`, session 15): 0.154 %;
+/// marching the gap again finely (`FINE_STEP`, session 16): 0.116 %; of the six pixels left, two
+/// are crossings the f32 tree does not show (entered by 1e-8 where f32 rounds the distance by
+/// 1e-7: `reference_below_f32`), 0.077 %.
 #[test]
-#[ignore = "known failure: filaments under bend, twist and bend (fuzz finding 13)"]
 fn fuzz_finding_spheres_and_a_flat_box_under_bend_twist_bend() {
     octomarch::fuzzing::differential::differential_property(&[
         0x29, 0x28, 0x2b, 0x29, 0x29, 0x2b, 0x0e, 0x0e, 0x27, 0x0a, 0x41, 0x41, 0xc2,
@@ -351,14 +380,11 @@ fn fuzz_finding_spheres_and_a_flat_box_under_bend_twist_bend() {
 }
 
 /// The `differential` fuzz target's fourteenth finding (14 bytes, 2026-12-17, session 15, after
-/// about 3 800 inputs of a 10-minute run, 2 478 of them the corpus replayed): a box and spheres
-/// under four bends, 0.116 % (0.154 % on session 14's code, so not new; 0.116 % with the look
-/// past the far end too). Its rays are the
-/// thirteenth's: a look lands within ε/32 beside a sheet crossed along a fraction of ε and the
-/// looks on go to the wrong side (the distance along the ray is a V with slopes 0.11 and 0.06, so
-/// which end reads less does not tell where the dip is). Kept as a failing case.
+/// about 3 800 inputs of a 10-minute run): a box and spheres under four bends, 0.116 %. Its rays
+/// are the thirteenth's: a look lands within ε/32 beside a sheet crossed along a fraction of ε
+/// and the looks on go to the wrong side (the distance along the ray is a V with slopes 0.11 and
+/// 0.06, so which end reads less does not tell where the dip is). With the fine march: 0.058 %.
 #[test]
-#[ignore = "known failure: a box and spheres under four bends (fuzz finding 14)"]
 fn fuzz_finding_a_box_and_spheres_under_four_bends() {
     octomarch::fuzzing::differential::differential_property(&[
         0x55, 0x55, 0x55, 0x55, 0xf1, 0x35, 0xbd, 0xcb, 0xb9, 0xaa, 0xaa, 0xaa, 0x3d, 0x57,
@@ -366,13 +392,14 @@ fn fuzz_finding_a_box_and_spheres_under_four_bends() {
 }
 
 /// The `differential` fuzz target's fifteenth finding (15 bytes, 2026-12-18, session 15, after
-/// about 8 300 inputs of a 10-minute run on the final code, 2 553 of them the corpus replayed):
-/// a shell of a bend of a twist of a repetition of a twisted 5 cm sphere, 0.424 % (1.27 % with
-/// session 14's rules, so not new): rays that crawl 800 steps and miss where the reference, after
-/// about 950, hits at t = 96–100, just inside the far clip. Not analysed yet; kept as a failing
-/// case.
+/// about 8 300 inputs of a 10-minute run): a shell of a bend of a twist of a repetition of a
+/// twisted 5 cm sphere, 0.424 %: rays that crawl 800 steps (the repetition is endless, the warps
+/// make the bound loose far out) and miss where the reference hits at t = 96–100, just inside the
+/// far clip. Traced (session 16): the same mechanism as the thirteenth, sheets entered by 2e-6 to
+/// 3e-5 and crossed along 0.08–0.15 ε(t); some looks gave up with the far end at ε/20, above the
+/// old ε/32 threshold. With the fine march from ε/8: 0.096 %, and one crossing finer than f32:
+/// 0.077 %.
 #[test]
-#[ignore = "known failure: a shell of warped repeated spheres hit at the far clip (fuzz finding 15)"]
 fn fuzz_finding_a_shell_of_warped_repeated_spheres_at_the_far_clip() {
     octomarch::fuzzing::differential::differential_property(&[
         0xc1, 0x29, 0x28, 0x0e, 0x80, 0x00, 0x00, 0x00, 0x28, 0x00, 0xd8, 0x99, 0x3f, 0x29, 0x08,

@@ -100,11 +100,12 @@ pub fn differential_property(data: &[u8]) {
     let e = differential(&scene);
     assert!(
         e.hit_mismatch_resolved <= 0.001,
-        "hit mismatch {:.3} % (reference unresolved on {} pixels, ambiguous on {}, missed {}) for {:?} seen from {:?}",
+        "hit mismatch {:.3} % (reference unresolved on {} pixels, ambiguous on {}, missed {}, finer than f32 {}) for {:?} seen from {:?}",
         e.hit_mismatch_resolved * 100.0,
         e.reference_exhausted,
         e.reference_ambiguous,
         e.reference_missed,
+        e.reference_below_f32,
         scene.sdf,
         scene.camera
     );

@@ -18,7 +18,8 @@ pub use tile::{Strategy, TileCost, TileMarcher};
 
 use state::LaneState;
 pub use state::{
-    CAP_HIT_FACTOR, CONVERGED, GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE, PROBE_MAX,
+    CAP_HIT_FACTOR, CONVERGED, FINE_SLOPE, FINE_STEP, GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE,
+    PROBE_MAX,
 };
 
 use crate::compile::Eval;

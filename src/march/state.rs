@@ -52,12 +52,26 @@ pub const LOOKS_PER_PROBE_REACH: f64 = 1.0 / 2.0;
 pub const GRAZING_CHECK: u32 = 512;
 
 /// With refinement on, a ray whose looks into a gap gave up closer than this many hit thresholds
-/// ε(t) to a surface has found a narrow dip it could not resolve (a sheet 1e-6 thick under bends
-/// and a twist, crossed along 0.02–0.08 ε(t)): it takes one more look just past the gap's far end
-/// (where the line through the gap's ends reaches zero), and then probes on from the shortest
+/// ε(t) to a surface has found a narrow dip it could not resolve: it probes on from the shortest
 /// reach, [`PROBE`]; a probe of the reach it had built up (up to [`PROBE_MAX`]) would pass the
 /// dip's far side.
 pub const NARROW: f64 = 1.0 / 32.0;
+
+/// With refinement on, a ray whose looks into a gap gave up where the gap's far end reads less
+/// than [`CONVERGED`] thresholds, the distance falling towards it by at least [`FINE_SLOPE`] of
+/// the gap's length, has closed in on a sheet from one side that may lie on the other (a sheet
+/// 1e-6 thick under bends and twists, crossed along 0.02–0.08 ε(t), its distance along the ray an
+/// uneven V: no rule on three points tells the side). It marches the gap again, from its safe
+/// end to a little past its far end, sphere tracing with steps of at least this many ε(t) and no
+/// probes: a bound's steps never pass a surface, so they close in on the first one, and the
+/// floor steps into any sheet crossed along more than this.
+pub const FINE_STEP: f64 = 1.0 / 64.0;
+
+/// See [`FINE_STEP`]: a gap whose ends read nearly the same distance is a surface grazed along
+/// (a floor looked along, a rim under a loose bound), which a fine march would crawl through at
+/// ε/8 a step (hard random scenes spent their whole step cap so); 0.05 cost `disc_needle` 31 %
+/// more evaluations, 0.1 about 20 %, with the same fuzz findings fixed.
+pub const FINE_SLOPE: f64 = 0.1;
 
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]
@@ -97,8 +111,8 @@ pub(crate) struct LaneState<T: Real> {
     looking: T::Mask,
     look_from: T,
     look_d: T,
-    /// Lanes whose look lies past the gap's far end (see `resolve_gap`).
-    beyond: T::Mask,
+    /// Lanes marching a narrow dip finely (see [`FINE_STEP`]), up to `look_from`.
+    fine: T::Mask,
     /// Further looks the ray may still take (see [`MORE_LOOKS`]).
     looks_left: T,
 }
@@ -117,6 +131,9 @@ struct GapEnds<T: Real> {
     gap: T::Mask,
     /// Looks that look on into the rest of their gap.
     look_on: T::Mask,
+    /// Lanes marching a narrow dip finely at this point, and those that start to.
+    fine: T::Mask,
+    fine_from: T::Mask,
     /// The step to the next look, where one is taken.
     to_gap: T,
 }
@@ -126,7 +143,17 @@ impl<T: Real> GapEnds<T> {
     #[inline(always)]
     fn none() -> Self {
         let no = T::mask_splat(false);
-        GapEnds { looked: no, look_hit: no, look_miss: no, crossed: no, gap: no, look_on: no, to_gap: T::zero() }
+        GapEnds {
+            looked: no,
+            look_hit: no,
+            look_miss: no,
+            crossed: no,
+            gap: no,
+            look_on: no,
+            fine: no,
+            fine_from: no,
+            to_gap: T::zero(),
+        }
     }
 }
 
@@ -154,7 +181,7 @@ impl<T: Real> LaneState<T> {
             looking: T::mask_splat(false),
             look_from: t0,
             look_d: T::zero(),
-            beyond: T::mask_splat(false),
+            fine: T::mask_splat(false),
             looks_left: T::splat(MORE_LOOKS),
         }
     }
@@ -187,7 +214,7 @@ impl<T: Real> LaneState<T> {
             self.reach = T::select(fresh, T::splat(PROBE), self.reach);
             self.probe_d = T::select(fresh, zero, self.probe_d);
             self.looking = self.looking & !fresh;
-            self.beyond = self.beyond & !fresh;
+            self.fine = self.fine & !fresh;
             self.look_from = T::select(fresh, t0, self.look_from);
             self.look_d = T::select(fresh, zero, self.look_d);
             self.looks_left = T::select(fresh, T::splat(MORE_LOOKS), self.looks_left);
@@ -234,7 +261,7 @@ impl<T: Real> LaneState<T> {
             let close = ok & d.lt(zero);
             // Most steps no lane stands at a probe or a look: those take the ordinary rules
             // alone, with the probe and look masks known false (the selects fold away).
-            if T::any(ok & (self.probing | self.looking)) {
+            if T::any(ok & (self.probing | self.looking | self.fine)) {
                 let ends = self.resolve_gap(d, ok, close, near, eps);
                 self.refined_step(d, ok, close, eps, ends)
             } else {
@@ -276,8 +303,7 @@ impl<T: Real> LaneState<T> {
         // part whose far end reads the smaller distance (where the distance falls, towards the
         // dip), if that part is still open, else the other if it is. Looking on after the look
         // makes it the safe point. Otherwise the ray goes back to the probe and marches on.
-        let was_beyond = looked & self.beyond;
-        let more = look_miss & !was_beyond & self.looks_left.ge(T::one()) & near;
+        let more = look_miss & self.looks_left.ge(T::one()) & near;
         let after_open = (d + self.look_d).lt(self.look_from - self.t);
         let towards_after = after_open & self.look_d.lt(self.probe_d);
         let before = more & before_open & !towards_after;
@@ -287,18 +313,19 @@ impl<T: Real> LaneState<T> {
         self.probe_from = T::select(after, self.t, self.probe_from);
         self.probe_d = T::select(after, d, self.probe_d);
         let look_on = before | after;
-        // Looks that give up where the gap's far end reads less than ε/32 have closed in on it
-        // from one side while the sheet may lie just past it: one look past the far end, where
-        // the line through the gap's two ends (by now both on the near face's slope) reaches
-        // zero, a quarter on. That look does not look on: a miss goes straight back to the far end.
+        // Looks that give up where the gap's far end reads less than ε/8, the distance falling
+        // towards it, have closed in on it from one side while the sheet may lie on the other:
+        // the ray marches the gap finely (FINE_STEP) from its safe end, one sphere step on from
+        // there, to a little past its far end (where the line through the gap's two ends, by now
+        // both on the near face's slope, reaches zero, a quarter on), for the price of a look.
         let (lo, d_lo, hi, d_hi) = (self.probe_from, self.probe_d, self.look_from, self.look_d);
         let run = (d_hi * (hi - lo) / (d_lo - d_hi).max(T::splat(1e-30)) * T::splat(1.25)).max(d_hi);
-        let past_at = hi + run;
-        let narrow = d_hi.lt(eps * T::splat(NARROW)) & d_lo.gt(d_hi);
-        let past = look_miss & !look_on & !was_beyond & narrow & self.looks_left.ge(T::one()) & past_at.lt(self.t1);
-        self.beyond = past;
-        let look_on = look_on | past;
-        self.looks_left = T::select(look_on, self.looks_left - T::one(), self.looks_left);
+        let falls = (d_lo - d_hi).gt((hi - lo) * T::splat(FINE_SLOPE));
+        let narrow = d_hi.lt(eps * T::splat(CONVERGED)) & falls;
+        let fine_from = look_miss & !look_on & narrow & self.looks_left.ge(T::one());
+        self.look_from = T::select(fine_from, hi + run, self.look_from);
+        let fine = ok & self.fine;
+        self.looks_left = T::select(look_on | fine_from, self.looks_left - T::one(), self.looks_left);
         // Where the (part of the) gap between the safe point and its far end is crossed if the
         // distance falls and rises there at one rate: a sheet the ray passes through reads
         // |distance| times the sine of its angle, loose bounds a factor less again, so the dip
@@ -312,8 +339,8 @@ impl<T: Real> LaneState<T> {
         let share = T::select(sum.gt(zero), d_lo / sum.max(T::splat(1e-30)), T::splat(0.5));
         let share = share.max(T::splat(0.25)).min(T::splat(0.75));
         let dip = (lo + (hi - lo) * share).max(lo + d_lo).min(hi - d_hi);
-        let dip = T::select(past, past_at, dip);
-        GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, to_gap: dip - self.t }
+        let dip = T::select(fine_from, lo + d_lo, dip);
+        GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap: dip - self.t }
     }
 
     /// The rest of a refined step for the lanes of `ok`, after their probes and looks (`ends`):
@@ -321,7 +348,7 @@ impl<T: Real> LaneState<T> {
     /// lanes whose step is a probe or a look (not an over-relaxed step).
     #[inline(always)]
     fn refined_step(&mut self, d: T, ok: T::Mask, close: T::Mask, eps: T, ends: GapEnds<T>) -> (T::Mask, T, T::Mask) {
-        let GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, to_gap } = ends;
+        let GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap } = ends;
         // Every other point, a probe that stayed outside included, is an ordinary one.
         let plain = ok & !looked & !crossed & !gap;
         let inside = plain & close;
@@ -334,7 +361,7 @@ impl<T: Real> LaneState<T> {
         let started_inside = inside & self.steps.le(T::one());
         let (at, d_at) = (T::select(crossed, self.probe_from, self.t), T::select(crossed, self.probe_d, d));
         self.t = T::select(h, at + T::select(started_inside, T::zero(), d_at), self.t);
-        let probe = plain & !inside & d.lt(eps);
+        let probe = plain & !inside & !fine & d.lt(eps);
         let back = self.look_from - self.t;
         let into_gap = gap | look_on;
         self.looking = into_gap;
@@ -347,9 +374,20 @@ impl<T: Real> LaneState<T> {
         // looks on one dip has some again for the next one a few probes on.
         let earned = (self.looks_left + self.reach * T::splat(LOOKS_PER_PROBE_REACH)).min(T::splat(MORE_LOOKS));
         self.looks_left = T::select(probe, earned, self.looks_left);
-        let aside = probe | gap | look_miss;
-        let step =
-            T::select(into_gap, to_gap, T::select(look_miss, back, T::select(probe, d + eps * self.reach, self.w * d)));
+        let aside = probe | gap | look_miss | fine;
+        // At least two spacings of the lane type at `t`: ε/64 of the f32 floor of ε is less than
+        // one, and the step would not move the ray.
+        // At least two spacings of the lane type at `t`: ε/64 of the f32 floor of ε is less than
+        // one, and the step would not move the ray.
+        let fine_step = d.max(eps * T::splat(FINE_STEP)).max(self.t * T::splat(2.0 * T::EPSILON));
+        let ordinary = T::select(fine, fine_step, self.w * d);
+        let step = T::select(
+            into_gap | fine_from,
+            to_gap,
+            T::select(look_miss, back, T::select(probe, d + eps * self.reach, ordinary)),
+        );
+        // A fine march ends at its end (kept in `look_from`) or on a hit.
+        self.fine = fine_from | (fine & !inside & (self.t + step).lt(self.look_from));
         let doubled = (self.reach + self.reach).min(T::splat(PROBE_MAX));
         // A ray whose looks gave up on a narrow dip (the gap's far end, where it goes back to,
         // closer than ε/32) probes on from the shortest reach: the dip's far face is likely
@@ -431,7 +469,7 @@ impl<T: Real> LaneState<T> {
     /// a ray that runs along a surface ends).
     #[inline]
     pub fn can_hand_off(&self, m: &MarchParams<T>) -> bool {
-        !T::any(self.active & (self.probing | self.looking | self.w.lt(T::splat(m.omega))))
+        !T::any(self.active & (self.probing | self.looking | self.fine | self.w.lt(T::splat(m.omega))))
     }
 
     /// The last point known safe for the active lanes (after an over-relaxed step `t` may lie

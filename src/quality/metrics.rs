@@ -1,6 +1,6 @@
 //! Error of a frame against the reference frame.
 
-use super::reference::{REFERENCE_MAX_STEPS, ambiguous_pixels, confirmed_hits};
+use super::reference::{REFERENCE_MAX_STEPS, ambiguous_pixels, below_f32, confirmed_hits};
 use crate::render::{Frame, RenderOptions};
 use crate::scene::Scene;
 
@@ -27,8 +27,12 @@ pub struct ErrorReport {
     /// ([`confirmed_hits`]): surfaces the reference stepped over. Counted by
     /// [`compare_resolved`] only.
     pub reference_missed: u64,
+    /// Pixels the reference hits and the frame misses where the f32 tree, evaluated as the fast
+    /// path does, is inside nowhere near the hit ([`below_f32`]): crossings finer than f32 can
+    /// show. Counted by [`compare_resolved`] only.
+    pub reference_below_f32: u64,
     /// Hit mismatch over the pixels the reference resolved (not counting `reference_exhausted`,
-    /// `reference_ambiguous` nor `reference_missed`).
+    /// `reference_ambiguous`, `reference_missed` nor `reference_below_f32`).
     pub hit_mismatch_resolved: f64,
 }
 
@@ -75,31 +79,41 @@ pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
         reference_exhausted: unsure,
         reference_ambiguous: 0,
         reference_missed: 0,
+        reference_below_f32: 0,
         hit_mismatch_resolved: (mismatch - unsure_mismatch) as f64 / (n as u64 - unsure).max(1) as f64,
     }
 }
 
 /// [`compare`] for `test`, a frame of `scene`, where the pixels on which the frames disagree
 /// are checked once more: where the frame's hit is a crossing of the f64 tree the reference
-/// stepped over ([`confirmed_hits`], `reference_missed`), and where the reference's own outcome
-/// changes with its ray turned by a thousandth of a pixel ([`ambiguous_pixels`],
+/// stepped over ([`confirmed_hits`], `reference_missed`), where the reference's hit is a crossing
+/// the f32 tree does not show ([`below_f32`], `reference_below_f32`), and where the reference's
+/// own outcome changes with its ray turned by a thousandth of a pixel ([`ambiguous_pixels`],
 /// `reference_ambiguous`), the pixel is not counted as an error. Four one-ray reference marches
-/// for each such pixel.
+/// for each pixel left to the last test.
 pub fn compare_resolved(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &Frame) -> ErrorReport {
     let mut e = compare(test, reference);
     let n = test.depth.len();
     let mut disagree: Vec<usize> =
         (0..n).filter(|&i| !reference_unsure(reference, i) && test.is_hit(i) != reference.is_hit(i)).collect();
     let missed = confirmed_hits(scene, opts, test, &disagree);
-    // `missed` is a subsequence of `disagree`: one pass takes it out.
-    let mut rest = missed.iter().peekable();
-    disagree.retain(|i| rest.next_if_eq(&i).is_none());
+    take_out(&mut disagree, &missed);
+    let fine = below_f32(scene, opts, test, reference, &disagree);
+    take_out(&mut disagree, &fine);
     let ambiguous = ambiguous_pixels(scene, opts, reference, &disagree);
     e.reference_missed = missed.len() as u64;
+    e.reference_below_f32 = fine.len() as u64;
     e.reference_ambiguous = ambiguous.len() as u64;
-    let resolved = n as u64 - e.reference_exhausted - e.reference_missed - e.reference_ambiguous;
+    let excused = e.reference_missed + e.reference_below_f32 + e.reference_ambiguous;
+    let resolved = n as u64 - e.reference_exhausted - excused;
     e.hit_mismatch_resolved = (disagree.len() - ambiguous.len()) as f64 / resolved.max(1) as f64;
     e
+}
+
+/// Removes `part`, a subsequence of `pixels`, from it in one pass.
+fn take_out(pixels: &mut Vec<usize>, part: &[usize]) {
+    let mut rest = part.iter().peekable();
+    pixels.retain(|i| rest.next_if_eq(&i).is_none());
 }
 
 /// Whether the reference's ray at pixel `i` ran to the reference's step cap.

@@ -16,6 +16,6 @@ pub use penumbra::shadow_psnr;
 #[cfg(feature = "plot")]
 pub use plot::plot_pareto;
 pub use reference::{
-    AMBIGUITY_TURN, CONFIRM_SPAN, REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, ambiguous_pixels, confirmed_hits,
-    reference_settings, render_reference,
+    AMBIGUITY_TURN, CONFIRM_SPAN, REFERENCE_FIRST_STEPS, REFERENCE_MAX_STEPS, ambiguous_pixels, below_f32,
+    confirmed_hits, reference_settings, render_reference,
 };

@@ -145,6 +145,31 @@ pub fn confirmed_hits(scene: &Scene, opts: &RenderOptions, test: &Frame, asked: 
     hits.into_iter().filter(|&i| inside(i)).collect()
 }
 
+/// Of the pixels `asked`, those where `reference` hits and `test` does not, and the f32 tree is
+/// inside (negative) nowhere on the pixel's ray, evaluated in f32 as the fast path does, within
+/// [`CONFIRM_SPAN`] f32 spacings of the reference's hit: a crossing finer than f32 can show (a
+/// sheet under warps entered by 1e-8 where f32 rounds the distance by 1e-7), which no march in
+/// f32 can find. Such a pixel is decided below the fast path's precision, not by its march.
+pub fn below_f32(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &Frame, asked: &[usize]) -> Vec<usize> {
+    let missed: Vec<usize> = asked.iter().copied().filter(|&i| reference.is_hit(i) && !test.is_hit(i)).collect();
+    if missed.is_empty() {
+        return Vec::new();
+    }
+    let p = Prepared::<f32>::new(scene);
+    let rays = scene.camera.rays(opts.width, opts.height);
+    let width = opts.width as usize;
+    let eye = (rays.eye - p.origin).as_vec3();
+    let eye = V3::new(eye.x, eye.y, eye.z);
+    let shows_inside = |i: usize| {
+        let dir = rays.dir((i % width) as f64, (i / width) as f64).as_vec3();
+        let dir = V3::new(dir.x, dir.y, dir.z);
+        let t = reference.depth[i];
+        let spacing = t.next_up() - t;
+        (-CONFIRM_SPAN..=CONFIRM_SPAN).any(|k| (p.dist)(&(eye + dir * (t + k as f32 * spacing))) < 0.0)
+    };
+    missed.into_iter().filter(|&i| !shows_inside(i)).collect()
+}
+
 /// One reference render of `scene` with `max_steps`.
 fn reference_pass(scene: &Scene, opts: &RenderOptions, max_steps: u32) -> Frame {
     let mut p = reference_prepared(&reference_scene(scene, max_steps));

@@ -2,7 +2,7 @@
 // each the shader twin of the CPU's code for one lane (src/march/state.rs, src/shade). The scene's
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
 // generated in front of this file, and so are the march's rule constants (PROBE, PROBE_MAX,
-// CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, NARROW, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written
+// CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, NARROW, FINE_STEP, FINE_SLOPE, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written
 // from Rust). Points are relative to the camera's eye, which is the origin.
 
 // What a march found (march::MarchResult for one ray).
@@ -106,7 +106,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     var look_from: f32 = t0;
     var look_d: f32 = 0.0;
     var looks_left: f32 = MORE_LOOKS;
-    var beyond: bool = false;
+    var fine: bool = false;
     let max_steps: u32 = u32(c_max_steps());
     var n: u32 = 0u;
     // Stepping stops for a grazing check or the cap, both handled below, so the tree's code
@@ -149,8 +149,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let gap: bool = probed && !crossed && probe_d + d < span;
                 // A look that missed within ε/8 looks on, into the part of the gap towards its
                 // nearer end if that is open, else the other (LaneState::resolve_gap).
-                let was_beyond: bool = looked && beyond;
-                let more: bool = look_miss && !was_beyond && looks_left >= 1.0 && d < eps * CONVERGED;
+                let more: bool = look_miss && looks_left >= 1.0 && d < eps * CONVERGED;
                 let before_open: bool = probe_d + d < span;
                 let after_open: bool = d + look_d < look_from - t;
                 let towards_after: bool = after_open && look_d < probe_d;
@@ -164,14 +163,15 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     probe_from = t;
                     probe_d = d;
                 }
-                // Looks that give up with the far end within ε/32: one look past it, where the line
-                // through the gap's ends reaches zero, a quarter on (LaneState::resolve_gap).
+                // Looks that give up with the far end within ε/8, the distance falling towards it:
+                // march the gap finely from its safe end to where the line through its ends reaches
+                // zero, a quarter on (LaneState::resolve_gap, FINE_STEP).
                 let slope_run: f32 = max(look_d * (look_from - probe_from) / max(probe_d - look_d, 1e-30) * 1.25, look_d);
-                let past_at: f32 = look_from + slope_run;
-                let past: bool = look_miss && !(before || after) && !was_beyond && look_d < eps * NARROW && probe_d > look_d && looks_left >= 1.0 && past_at < t1;
-                beyond = past;
-                let look_on: bool = before || after || past;
-                if (look_on) {
+                let fine_to: f32 = look_from + slope_run;
+                let fine_from: bool = look_miss && !(before || after) && look_d < eps * CONVERGED && probe_d - look_d > (look_from - probe_from) * FINE_SLOPE && looks_left >= 1.0;
+                let marching_fine: bool = ok && fine;
+                let look_on: bool = before || after;
+                if (look_on || fine_from) {
                     looks_left = looks_left - 1.0;
                 }
                 let hi: f32 = select(look_from, t, gap);
@@ -182,7 +182,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 let sum: f32 = probe_d + d_hi;
                 let share: f32 = clamp(select(0.5, probe_d / max(sum, 1e-30), sum > 0.0), 0.25, 0.75);
                 let dip: f32 = min(max(probe_from + (hi - probe_from) * share, probe_from + probe_d), hi - d_hi);
-                let to_gap: f32 = select(dip, past_at, past) - t;
+                let to_gap: f32 = select(dip, probe_from + probe_d, fine_from) - t;
                 let plain: bool = ok && !looked && !crossed && !gap;
                 let inside: bool = plain && close;
                 h = look_hit || crossed || inside;
@@ -192,7 +192,10 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     let started_inside: bool = inside && steps <= 1.0;
                     t = select(t, probe_from, crossed) + select(select(d, probe_d, crossed), 0.0, started_inside);
                 }
-                let probe: bool = plain && !inside && d < eps;
+                let probe: bool = plain && !inside && !marching_fine && d < eps;
+                if (fine_from) {
+                    look_from = fine_to;
+                }
                 let back: f32 = look_from - t;
                 let into_gap: bool = gap || look_on;
                 looking = into_gap;
@@ -207,8 +210,11 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     // Each probe earns back a share of a further look, by its reach.
                     looks_left = min(looks_left + reach * LOOKS_PER_PROBE_REACH, MORE_LOOKS);
                 }
-                aside = probe || gap || look_miss;
-                advance = select(select(select(w * d, d + eps * reach, probe), back, look_miss), to_gap, into_gap);
+                aside = probe || gap || look_miss || marching_fine;
+                let ordinary: f32 = select(w * d, max(max(d, eps * FINE_STEP), t * 2.0 * 1.1920929e-7), marching_fine);
+                advance = select(select(select(ordinary, d + eps * reach, probe), back, look_miss), to_gap, into_gap || fine_from);
+                // A fine march ends at its end (kept in look_from) or on a hit.
+                fine = fine_from || (marching_fine && !inside && t + advance < look_from);
                 let doubled: f32 = min(reach + reach, PROBE_MAX);
                 // Looks that gave up on a narrow dip: probe on from the shortest reach (NARROW).
                 let given_up: bool = look_miss && !look_on && look_d < eps * NARROW;

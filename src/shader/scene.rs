@@ -5,7 +5,10 @@
 
 use super::numbers::{Numbers, literal};
 use super::tree::TreeCode;
-use crate::march::{CAP_HIT_FACTOR, CONVERGED, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE, PROBE_MAX, StepCap};
+use crate::march::{
+    CAP_HIT_FACTOR, CONVERGED, FINE_SLOPE, FINE_STEP, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE, PROBE_MAX,
+    StepCap,
+};
 use crate::render::View;
 use crate::scene::Scene;
 use crate::sdf::{Material, Sdf, relocate, simplify};
@@ -109,6 +112,8 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
         ("MORE_LOOKS", MORE_LOOKS),
         ("LOOKS_PER_PROBE_REACH", LOOKS_PER_PROBE_REACH),
         ("NARROW", NARROW),
+        ("FINE_STEP", FINE_STEP),
+        ("FINE_SLOPE", FINE_SLOPE),
         ("CAP_HIT_FACTOR", CAP_HIT_FACTOR),
         ("EPS_FLOOR", 8.0 * f32::EPSILON as f64),
     ];

@@ -53,7 +53,7 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
             "max_abs_err": e.max_abs_err, "ms": ms, "reference_ms": reference.stats.ms,
             "steps_per_ray": frame.stats.steps_per_ray(), "nan_pixels": frame.stats.nan_pixels,
             "reference_exhausted": e.reference_exhausted, "reference_ambiguous": e.reference_ambiguous,
-            "reference_missed": e.reference_missed,
+            "reference_missed": e.reference_missed, "reference_below_f32": e.reference_below_f32,
             "hit_mismatch_resolved": e.hit_mismatch_resolved,
             "shadow_psnr_db": shadows.map(db),
         });
@@ -61,12 +61,13 @@ pub fn error(a: ErrorArgs) -> Result<(), Failure> {
     }
     let shadow_note = shadows.map_or(String::new(), |s| format!(", shadows {s:.1} dB"));
     eprintln!(
-        "{} at t={t}: hit mismatch {:.4} % ({} pixels the reference left unresolved, {} it cannot decide, {} it missed), depth rel. RMSE {:.2e}, PSNR {:.1} dB{shadow_note}, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
+        "{} at t={t}: hit mismatch {:.4} % ({} pixels the reference left unresolved, {} it cannot decide, {} it missed, {} finer than f32), depth rel. RMSE {:.2e}, PSNR {:.1} dB{shadow_note}, max error {:.3}; {ms:.1} ms (reference {:.0} ms)",
         a.scene.scene,
         e.hit_mismatch * 100.0,
         e.reference_exhausted,
         e.reference_ambiguous,
         e.reference_missed,
+        e.reference_below_f32,
         e.depth_rel_rmse,
         e.psnr_db,
         e.max_abs_err,
