@@ -21,11 +21,16 @@ const H: usize = BATCH / W;
 
 /// The tile of `W × H` rays through the middle of a 160×90 view of `tree` from `eye`, marched with
 /// lane type `T` and `strategy`.
-fn march_tile<T: Real>(tree: &Sdf, eye: DVec3, s: &MarchSettings, strategy: Strategy) -> Vec<Outcome> {
+fn march_tile<T: Real>(
+    tree: &Sdf,
+    eye: DVec3,
+    (s, slopes): (&MarchSettings, bool),
+    strategy: Strategy,
+) -> Vec<Outcome> {
     let dist = compile::<T>(tree);
     let single = compile::<f32>(tree);
     let rays = Camera::look_at(eye, DVec3::ZERO, 40.0).rays(160, 90);
-    let params = MarchParams::<T>::new(s, rays.pixel_angle);
+    let params = MarchParams { slopes, ..MarchParams::<T>::new(s, rays.pixel_angle) };
     let mut b = RayBatch::<T>::default();
     let (pw, ph) = match T::LANES {
         32 => (8, 4),
@@ -90,17 +95,21 @@ fn every_strategy_and_lane_type_gives_each_ray_the_one_lane_outcome() {
     let (mut rays, mut differ) = (0usize, 0usize);
     for (name, sdf) in catalogue() {
         let tree = simplify(&sdf);
-        for (settings_name, s) in [("article", &article), ("defaults", &defaults)] {
-            let oracle = march_tile::<f32>(&tree, eye, s, Strategy::Packets);
+        // Steps that read the distance's slope (the default) and steps that do not (trees with
+        // warps, the reference).
+        let configs = [("article", &article, true), ("defaults", &defaults, true), ("no slopes", &defaults, false)];
+        for (settings_name, s, slopes) in configs {
+            let m = (s, slopes);
+            let oracle = march_tile::<f32>(&tree, eye, m, Strategy::Packets);
             check_invariants(name, settings_name, s, &oracle);
             let runs = [
-                ("f32 stream", march_tile::<f32>(&tree, eye, s, Strategy::Stream)),
-                ("f32x8 packets", march_tile::<f32x8>(&tree, eye, s, Strategy::Packets)),
-                ("f32x8 stream", march_tile::<f32x8>(&tree, eye, s, Strategy::Stream)),
-                ("f32x16 packets", march_tile::<f32x16>(&tree, eye, s, Strategy::Packets)),
-                ("f32x16 stream", march_tile::<f32x16>(&tree, eye, s, Strategy::Stream)),
-                ("Pair<f32x16> packets", march_tile::<Pair<f32x16>>(&tree, eye, s, Strategy::Packets)),
-                ("Pair<f32x16> stream", march_tile::<Pair<f32x16>>(&tree, eye, s, Strategy::Stream)),
+                ("f32 stream", march_tile::<f32>(&tree, eye, m, Strategy::Stream)),
+                ("f32x8 packets", march_tile::<f32x8>(&tree, eye, m, Strategy::Packets)),
+                ("f32x8 stream", march_tile::<f32x8>(&tree, eye, m, Strategy::Stream)),
+                ("f32x16 packets", march_tile::<f32x16>(&tree, eye, m, Strategy::Packets)),
+                ("f32x16 stream", march_tile::<f32x16>(&tree, eye, m, Strategy::Stream)),
+                ("Pair<f32x16> packets", march_tile::<Pair<f32x16>>(&tree, eye, m, Strategy::Packets)),
+                ("Pair<f32x16> stream", march_tile::<Pair<f32x16>>(&tree, eye, m, Strategy::Stream)),
             ];
             for (how, got) in &runs {
                 let how = format!("{settings_name} {how}");
@@ -130,6 +139,65 @@ fn every_strategy_and_lane_type_gives_each_ray_the_one_lane_outcome() {
     }
     eprintln!("{rays} rays compared, {differ} differ (warps only)");
     assert!(differ * 1000 <= rays, "{differ} of {rays} rays differ");
+}
+
+/// Steps that read the distance's slope (sized over-relaxation, aimed probes) reach the same hits
+/// as steps that do not, in fewer steps: rays at every angle onto a sphere and a box from a
+/// distance of about 10 units, under the defaults.
+#[test]
+fn slopes_take_fewer_steps_to_the_same_hits() {
+    fn pixel_angle() -> f64 {
+        1e-3
+    }
+    fn march<T: Real>(tree: &Sdf, slopes: bool) -> Vec<Outcome> {
+        let (dist, single) = (compile::<T>(tree), compile::<f32>(tree));
+        let s = MarchSettings { max_dist: 30.0, ..MarchSettings::default() };
+        let params = MarchParams { slopes, ..MarchParams::<T>::new(&s, pixel_angle()) };
+        let eye = DVec3::new(3.0, 4.0, 9.0);
+        let rays = 16 * T::LANES;
+        let mut b = RayBatch::<T>::default();
+        for base in (0..rays).step_by(T::LANES) {
+            // A fan of rays across the shape, from its centre out past its rim.
+            let dir = V3::<T>::from_lanes(|i| {
+                let k = (base + i) as f64 / rays as f64;
+                (DVec3::new(1.3 * k, 0.4 * k, 0.0) - eye).normalize()
+            });
+            b.start(base, &dir, T::splat(0.0), T::splat(s.max_dist), T::LANE_BITS);
+        }
+        let marcher = TileMarcher {
+            dist: &dist,
+            single: Some(&single),
+            origin: eye,
+            params: &params,
+            strategy: Strategy::Stream,
+        };
+        marcher.march(&mut b, rays);
+        let flag = |v: T::Elem| v.into() > 0.5;
+        (0..rays).map(|r| (flag(b.hit[r]), flag(b.exhausted[r]), b.steps[r].into() as u32, b.t[r].into())).collect()
+    }
+    let sphere = octomarch::sphere(1.0).expect("a sphere");
+    let boxed = octomarch::cube(0.9).expect("a box");
+    for (name, sdf) in [("sphere", sphere.clone()), ("box", boxed.clone()), ("box ∩ sphere", boxed.intersect(&sphere))]
+    {
+        let tree = simplify(&sdf);
+        for (how, plain, sloped) in [
+            ("f32", march::<f32>(&tree, false), march::<f32>(&tree, true)),
+            ("f32x8", march::<f32x8>(&tree, false), march::<f32x8>(&tree, true)),
+        ] {
+            let steps = |rays: &[Outcome]| rays.iter().map(|r| r.2 as u64).sum::<u64>();
+            for (i, (a, b)) in plain.iter().zip(&sloped).enumerate() {
+                assert_eq!(a.0, b.0, "{name} {how} ray {i}: hit {} without slopes, {} with", a.0, b.0);
+                // A hit lies at most PROBE_MAX hit thresholds before the crossing its probe
+                // found (ε(t) = 0.003 of the pixel angle here), with slopes or without.
+                let eps = MarchSettings::default().epsilon * pixel_angle() * a.3;
+                let near = (a.3 - b.3).abs() <= octomarch::PROBE_MAX * eps;
+                assert!(!a.0 || near, "{name} {how} ray {i}: hit at {} and {}", a.3, b.3);
+            }
+            assert!(plain.iter().any(|r| r.0) && plain.iter().any(|r| !r.0), "{name}: the fan misses the rim");
+            let (a, b) = (steps(&plain), steps(&sloped));
+            assert!(b * 10 < a * 9, "{name} {how}: {b} steps with slopes, {a} without");
+        }
+    }
 }
 
 /// The last ray of a tile, marched on alone after the others stopped (the packet's and the

@@ -18,8 +18,8 @@ pub use tile::{Strategy, TileCost, TileMarcher};
 
 use state::LaneState;
 pub use state::{
-    CAP_HIT_FACTOR, CONVERGED, FINE_SLOPE, FINE_STEP, GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE,
-    PROBE_MAX,
+    AIM_PAST, AIM_RATE, CAP_HIT_FACTOR, CONVERGED, FINE_SLOPE, FINE_STEP, GRAZING_CHECK, LOOKS_PER_PROBE_REACH,
+    MORE_LOOKS, NARROW, OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX,
 };
 
 use crate::compile::Eval;
@@ -55,6 +55,11 @@ pub struct MarchParams<T> {
     /// Every this many steps a ray still marching is checked for a surface it grazes ahead (0 =
     /// never; see [`GRAZING_CHECK`]), counted from the ray's first step.
     pub grazing_check: u32,
+    /// Steps read the slope of the distance along the ray: over-relaxed steps are sized by it
+    /// ([`OMEGA_MARGIN`]) and probes aim at the surface it predicts ([`AIM_PAST`]). On by
+    /// default; the renderer turns it off for trees with twists or bends (a warp's bound curves
+    /// along the ray, and its slope predicts nothing) and for the reference.
+    pub slopes: bool,
     /// Steps the rays took before this march (a ray handed on from a packet): where the grazing
     /// checks' count starts.
     pub steps_before: u32,
@@ -76,6 +81,7 @@ impl<T: Real> MarchParams<T> {
             bisect: 0,
             handoff: 0,
             grazing_check: s.grazing_check(),
+            slopes: true,
             steps_before: 0,
         }
     }

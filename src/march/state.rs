@@ -23,6 +23,32 @@ pub const PROBE: f64 = 0.25;
 /// a surface within ε of it (at a silhouette) is past it in a few probes instead of crawling.
 pub const PROBE_MAX: f64 = 4.0;
 
+/// With [`MarchParams::slopes`] and ω > 1, an over-relaxed step is sized by the rate `c` at
+/// which the distance fell over the ray's last step (1: the ray meets the surface head on, 0:
+/// it runs alongside): ω = `OMEGA_MARGIN`·2/(1 + c), from 1 up to [`OMEGA_MAX`]. Towards a plane
+/// met at rate `c`, 2/(1 + c) is the longest step whose unbounding sphere still overlaps the
+/// last one, which is what the overlap test that undoes an overshoot asks: a fixed ω = 1.2
+/// overshoots every ray that meets a surface at c > 0.83 and closes in on the rest more slowly
+/// than it could. On Part 6 a margin of 0.95 took 1 % more evaluations and none (1.0) 4 % more:
+/// the rate changes from step to step, and every overshoot is an evaluation undone.
+pub const OMEGA_MARGIN: f64 = 0.98;
+
+/// See [`OMEGA_MARGIN`]: the largest over-relaxation a slope gives (a ray running alongside a
+/// surface, whose distance hardly falls).
+pub const OMEGA_MAX: f64 = 1.9;
+
+/// With [`MarchParams::slopes`] and refinement, a probe aims this many ε(t) past the surface that
+/// the last step's closing rate `c` predicts (`d/c` ahead), but no shorter than its reach and
+/// no further than [`PROBE_MAX`] ε(t) past its safe step: a probe of `d + PROBE·ε` from a ray
+/// that closes in at `c` = 0.5 lands short of the surface whenever `d > ε/4`, and every probe
+/// that stays outside costs a look and a probe more (Part 6 with the defaults took 5.5 steps a
+/// hit after its first point within ε, 1.6 of them looks and fine steps).
+pub const AIM_PAST: f64 = 0.25;
+
+/// See [`AIM_PAST`]: below this closing rate the ray runs alongside the surface and the rate
+/// predicts no crossing; the probe keeps its reach.
+pub const AIM_RATE: f64 = 0.05;
+
 /// With refinement on, a look into a probe's gap that misses this close to a surface (in hit
 /// thresholds ε(t)) may have landed beside a narrow dip, and looks on (see [`MORE_LOOKS`]). It is
 /// not a hit by itself, under any bound: a hit is a crossing. Under warps and strong non-uniform
@@ -244,6 +270,13 @@ impl<T: Real> LaneState<T> {
             self.w = T::select(fail, one, self.w);
             self.prev_step = T::select(fail, zero, self.prev_step);
             ok = active & !fail;
+            if m.slopes {
+                // The step from here, sized by how fast the last one closed in (OMEGA_MARGIN);
+                // after an overshoot the one step from the safe point is not over-relaxed.
+                let rate = self.closing_rate(d).max(zero).min(one);
+                let w = (T::splat(2.0 * OMEGA_MARGIN) / (one + rate)).max(one).min(T::splat(OMEGA_MAX));
+                self.w = T::select(ok & self.prev_step.gt(zero), w, self.w);
+            }
         }
         if m.step_cap == StepCap::Best {
             let err = d / self.t.max(T::splat(1e-30));
@@ -263,9 +296,9 @@ impl<T: Real> LaneState<T> {
             // alone, with the probe and look masks known false (the selects fold away).
             if T::any(ok & (self.probing | self.looking | self.fine)) {
                 let ends = self.resolve_gap(d, ok, close, near, eps);
-                self.refined_step(d, ok, close, eps, ends)
+                self.refined_step(d, (ok, close), eps, ends, m)
             } else {
-                self.refined_step(d, ok, close, eps, GapEnds::none())
+                self.refined_step(d, (ok, close), eps, GapEnds::none(), m)
             }
         } else {
             (ok & d.lt(eps), self.w * d, T::mask_splat(false))
@@ -347,7 +380,14 @@ impl<T: Real> LaneState<T> {
     /// hits, the next probes, and the step of every lane. Returns the hits, the steps, and the
     /// lanes whose step is a probe or a look (not an over-relaxed step).
     #[inline(always)]
-    fn refined_step(&mut self, d: T, ok: T::Mask, close: T::Mask, eps: T, ends: GapEnds<T>) -> (T::Mask, T, T::Mask) {
+    fn refined_step(
+        &mut self,
+        d: T,
+        (ok, close): (T::Mask, T::Mask),
+        eps: T,
+        ends: GapEnds<T>,
+        m: &MarchParams<T>,
+    ) -> (T::Mask, T, T::Mask) {
         let GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap } = ends;
         // Every other point, a probe that stayed outside included, is an ordinary one.
         let plain = ok & !looked & !crossed & !gap;
@@ -381,11 +421,9 @@ impl<T: Real> LaneState<T> {
         // one, and the step would not move the ray.
         let fine_step = d.max(eps * T::splat(FINE_STEP)).max(self.t * T::splat(2.0 * T::EPSILON));
         let ordinary = T::select(fine, fine_step, self.w * d);
-        let step = T::select(
-            into_gap | fine_from,
-            to_gap,
-            T::select(look_miss, back, T::select(probe, d + eps * self.reach, ordinary)),
-        );
+        let probe_step = self.probe_step(d, eps, m);
+        let step =
+            T::select(into_gap | fine_from, to_gap, T::select(look_miss, back, T::select(probe, probe_step, ordinary)));
         // A fine march ends at its end (kept in `look_from`) or on a hit.
         self.fine = fine_from | (fine & !inside & (self.t + step).lt(self.look_from));
         let doubled = (self.reach + self.reach).min(T::splat(PROBE_MAX));
@@ -396,6 +434,29 @@ impl<T: Real> LaneState<T> {
         let kept = (gap | look_miss) & !given_up;
         self.reach = T::select(probe, doubled, T::select(kept, self.reach, T::splat(PROBE)));
         (h, step, aside)
+    }
+
+    /// How fast the distance fell per unit of `t` over the step to this point (distance `d`):
+    /// 1 for a ray meeting a plane head on, 0 alongside it. Meaningful only where the step is
+    /// known (`prev_step > 0`: not after a probe, a look or an undone step).
+    #[inline(always)]
+    fn closing_rate(&self, d: T) -> T {
+        (self.prev_d - d) / self.prev_step.max(T::splat(1e-30))
+    }
+
+    /// The step of a probe from this point (distance `d`, within ε of a surface): `d` plus its
+    /// reach, or, with [`MarchParams::slopes`], to [`AIM_PAST`] beyond the surface the closing
+    /// rate predicts, within [`PROBE_MAX`].
+    #[inline(always)]
+    fn probe_step(&self, d: T, eps: T, m: &MarchParams<T>) -> T {
+        let reach = d + eps * self.reach;
+        if !m.slopes {
+            return reach;
+        }
+        let rate = self.closing_rate(d);
+        let aimed = self.prev_step.gt(T::zero()) & rate.gt(T::splat(AIM_RATE));
+        let to_surface = d / rate.max(T::splat(AIM_RATE)) + eps * T::splat(AIM_PAST);
+        T::select(aimed, to_surface.max(reach).min(d + eps * T::splat(PROBE_MAX)), reach)
     }
 
     /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet
@@ -469,7 +530,9 @@ impl<T: Real> LaneState<T> {
     /// a ray that runs along a surface ends).
     #[inline]
     pub fn can_hand_off(&self, m: &MarchParams<T>) -> bool {
-        !T::any(self.active & (self.probing | self.looking | self.fine | self.w.lt(T::splat(m.omega))))
+        // With slopes, a ray's next step depends on its last one, which a fresh march lacks.
+        let mid_slope = if m.slopes { self.prev_step.gt(T::zero()) } else { T::mask_splat(false) };
+        !T::any(self.active & (self.probing | self.looking | self.fine | self.w.lt(T::splat(m.omega)) | mid_slope))
     }
 
     /// The last point known safe for the active lanes (after an over-relaxed step `t` may lie

@@ -126,6 +126,7 @@ impl<T: Real> TileMarcher<'_, T> {
             bisect: m.bisect,
             handoff: 0,
             grazing_check: m.grazing_check,
+            slopes: m.slopes,
             steps_before: 0,
         }
     }

@@ -123,6 +123,8 @@ struct Tree<'a, T: Real> {
     dist: &'a Eval<T>,
     single: Option<&'a Eval<f32>>,
     nodes: u64,
+    /// Twists or bends space: its rays' steps do not read the distance's slope.
+    warped: bool,
 }
 
 /// What a band's tiles share once the band starts.
@@ -299,8 +301,10 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             continue;
         }
         let tree = match &tree {
-            TileTree::Pruned(v) => Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64 },
-            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64 },
+            TileTree::Pruned(v) => {
+                Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64, warped: v.warped }
+            }
+            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64, warped: p.warped },
         };
         if march_s.cone {
             let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
@@ -366,13 +370,9 @@ fn march_tile<T: Real>(
     }
     clock.lap(stats, Phase::Setup);
     let strategy = if band.p.stream { Strategy::Stream } else { Strategy::Packets };
-    let marcher = TileMarcher {
-        dist: tree.dist,
-        single: tree.single,
-        origin: band.origin,
-        params: band.packets.params,
-        strategy,
-    };
+    // A tile whose pruned tree dropped the scene's warps reads slopes like any other.
+    let params = MarchParams { slopes: band.p.slopes && !tree.warped, ..*band.packets.params };
+    let marcher = TileMarcher { dist: tree.dist, single: tree.single, origin: band.origin, params: &params, strategy };
     let cost = marcher.march(b, rays);
     stats.sdf_evals += cost.evals;
     stats.lane_slots += cost.lane_slots;

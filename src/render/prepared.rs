@@ -57,6 +57,11 @@ pub struct Prepared<T: Real> {
     /// Whether the tree is 1-Lipschitz (see [`Sdf::lipschitz`]): shadow rays then step over
     /// open-space samples whose outcome that bound already decides.
     pub lipschitz: bool,
+    /// Whether steps read the slope of the distance along the ray ([`MarchParams::slopes`]) where
+    /// the tree a tile marches has no twist or bend (off for the reference).
+    pub slopes: bool,
+    /// Whether the tree twists or bends space ([`Sdf::has_warp`]).
+    pub warped: bool,
     /// The compiled tree (simplified, camera-relative).
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
@@ -195,6 +200,8 @@ impl<T: Real> Prepared<T> {
             cull: true,
             nodes: tree.node_count(),
             lipschitz: tree.lipschitz() <= 1.0,
+            slopes: true,
+            warped: tree.has_warp(),
             effects_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),

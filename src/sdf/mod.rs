@@ -310,6 +310,11 @@ impl Sdf {
         }
         self.children().iter().map(|c| c.lipschitz()).fold(1.0, f64::max)
     }
+    /// Whether the tree twists or bends space anywhere: the function is then a bound that curves
+    /// along straight rays, so the way it fell over one step says little about the next.
+    pub fn has_warp(&self) -> bool {
+        matches!(self.node(), Node::Twist { .. } | Node::Bend { .. }) || self.children().iter().any(|c| c.has_warp())
+    }
     /// Conservative axis-aligned bounds of the shape's interior (may be infinite).
     pub fn bounds(&self) -> Aabb {
         bounds::of(self)

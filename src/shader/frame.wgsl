@@ -2,8 +2,9 @@
 // each the shader twin of the CPU's code for one lane (src/march/state.rs, src/shade). The scene's
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
 // generated in front of this file, and so are the march's rule constants (PROBE, PROBE_MAX,
-// CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, NARROW, FINE_STEP, FINE_SLOPE, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written
-// from Rust). Points are relative to the camera's eye, which is the origin.
+// OMEGA_MARGIN, OMEGA_MAX, AIM_PAST, AIM_RATE, CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, NARROW, FINE_STEP,
+// FINE_SLOPE, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written from Rust). Points are relative to the
+// camera's eye, which is the origin.
 
 // What a march found (march::MarchResult for one ray).
 struct Marched {
@@ -125,6 +126,11 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     prev_step = 0.0;
                     ok = false;
                 }
+                if (SLOPES && ok && prev_step > 0.0) {
+                    // The step from here, sized by how fast the last one closed in (OMEGA_MARGIN).
+                    let rate: f32 = clamp((prev_d - d) / prev_step, 0.0, 1.0);
+                    w = clamp(2.0 * OMEGA_MARGIN / (1.0 + rate), 1.0, OMEGA_MAX);
+                }
             }
             if (CAP_BEST && ok) {
                 let err: f32 = d / max(t, 1e-30);
@@ -212,7 +218,15 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 }
                 aside = probe || gap || look_miss || marching_fine;
                 let ordinary: f32 = select(w * d, max(max(d, eps * FINE_STEP), t * 2.0 * 1.1920929e-7), marching_fine);
-                advance = select(select(select(ordinary, d + eps * reach, probe), back, look_miss), to_gap, into_gap || fine_from);
+                // A probe aims past the surface the closing rate predicts (LaneState::probe_step).
+                var probe_step: f32 = d + eps * reach;
+                if (SLOPES) {
+                    let rate: f32 = (prev_d - d) / max(prev_step, 1e-30);
+                    let to_surface: f32 = d / max(rate, AIM_RATE) + eps * AIM_PAST;
+                    let aimed: f32 = min(max(to_surface, probe_step), d + eps * PROBE_MAX);
+                    probe_step = select(probe_step, aimed, prev_step > 0.0 && rate > AIM_RATE);
+                }
+                advance = select(select(select(ordinary, probe_step, probe), back, look_miss), to_gap, into_gap || fine_from);
                 // A fine march ends at its end (kept in look_from) or on a hit.
                 fine = fine_from || (marching_fine && !inside && t + advance < look_from);
                 let doubled: f32 = min(reach + reach, PROBE_MAX);

@@ -6,8 +6,8 @@
 use super::numbers::{Numbers, literal};
 use super::tree::TreeCode;
 use crate::march::{
-    CAP_HIT_FACTOR, CONVERGED, FINE_SLOPE, FINE_STEP, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, PROBE, PROBE_MAX,
-    StepCap,
+    AIM_PAST, AIM_RATE, CAP_HIT_FACTOR, CONVERGED, FINE_SLOPE, FINE_STEP, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW,
+    OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX, StepCap,
 };
 use crate::render::View;
 use crate::scene::Scene;
@@ -87,8 +87,9 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
     let mut s = String::new();
     let fog = l.fog.filter(|_| view == View::Color);
     let needs_normals = matches!(view, View::Normals | View::Shadows) || (view == View::Color && needs_normals);
-    let consts: [(&str, &str, String); 12] = [
+    let consts: [(&str, &str, String); 13] = [
         ("OVER_RELAX", "bool", (m.omega > 1.0).to_string()),
+        ("SLOPES", "bool", (!tree.has_warp()).to_string()),
         ("CAP_BEST", "bool", (m.step_cap == StepCap::Best).to_string()),
         ("REFINE", "bool", m.refine.to_string()),
         ("GRAZING_CHECK", "u32", format!("{}u", m.grazing_check())),
@@ -108,6 +109,10 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
     let rules = [
         ("PROBE", PROBE),
         ("PROBE_MAX", PROBE_MAX),
+        ("OMEGA_MARGIN", OMEGA_MARGIN),
+        ("OMEGA_MAX", OMEGA_MAX),
+        ("AIM_PAST", AIM_PAST),
+        ("AIM_RATE", AIM_RATE),
         ("CONVERGED", CONVERGED),
         ("MORE_LOOKS", MORE_LOOKS),
         ("LOOKS_PER_PROBE_REACH", LOOKS_PER_PROBE_REACH),
