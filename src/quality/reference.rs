@@ -3,7 +3,7 @@
 //! reach the cap march on, from the start, with three times the steps; those still marching
 //! then are reported as unresolved.
 
-use crate::lanes::V3;
+use crate::lanes::{Real, V3};
 use crate::march::{EpsilonMode, MarchSettings, StepCap};
 use crate::render::{Frame, Outputs, Prepared, RenderOptions};
 use crate::scene::{Scene, Settings};
@@ -126,23 +126,8 @@ pub const CONFIRM_SPAN: i32 = 64;
 /// reach, far out under warps). A hit that f32 rounding alone makes is not confirmed.
 pub fn confirmed_hits(scene: &Scene, opts: &RenderOptions, test: &Frame, asked: &[usize]) -> Vec<usize> {
     let hits: Vec<usize> = asked.iter().copied().filter(|&i| test.is_hit(i)).collect();
-    if hits.is_empty() {
-        return Vec::new();
-    }
-    let p = Prepared::<f64>::new(scene);
-    let rays = scene.camera.rays(opts.width, opts.height);
-    let width = opts.width as usize;
-    let eye = rays.eye - p.origin;
-    let inside = |i: usize| {
-        let dir = rays.dir((i % width) as f64, (i / width) as f64);
-        let t = test.depth[i] as f64;
-        let spacing = (test.depth[i].next_up() - test.depth[i]) as f64;
-        (-CONFIRM_SPAN..=CONFIRM_SPAN).any(|k| {
-            let q = eye + dir * (t + k as f64 * spacing);
-            (p.dist)(&V3::new(q.x, q.y, q.z)) < 0.0
-        })
-    };
-    hits.into_iter().filter(|&i| inside(i)).collect()
+    let inside = inside_near::<f64>(scene, opts, &test.depth, &hits);
+    hits.into_iter().zip(inside).filter_map(|(i, inside)| inside.then_some(i)).collect()
 }
 
 /// Of the pixels `asked`, those where `reference` hits and `test` does not, and the f32 tree is
@@ -152,22 +137,30 @@ pub fn confirmed_hits(scene: &Scene, opts: &RenderOptions, test: &Frame, asked: 
 /// f32 can find. Such a pixel is decided below the fast path's precision, not by its march.
 pub fn below_f32(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &Frame, asked: &[usize]) -> Vec<usize> {
     let missed: Vec<usize> = asked.iter().copied().filter(|&i| reference.is_hit(i) && !test.is_hit(i)).collect();
-    if missed.is_empty() {
+    let shows_inside = inside_near::<f32>(scene, opts, &reference.depth, &missed);
+    missed.into_iter().zip(shows_inside).filter_map(|(i, inside)| (!inside).then_some(i)).collect()
+}
+
+/// For each of `pixels`, whether the tree evaluated in `T` as a frame in `T` evaluates it (from
+/// the camera-relative eye, direction and distance in `T`) is inside (negative) at some point of
+/// the pixel's ray within [`CONFIRM_SPAN`] f32 spacings of `depth` there.
+fn inside_near<T: Real>(scene: &Scene, opts: &RenderOptions, depth: &[f32], pixels: &[usize]) -> Vec<bool> {
+    if pixels.is_empty() {
         return Vec::new();
     }
-    let p = Prepared::<f32>::new(scene);
+    let p = Prepared::<T>::new(scene);
     let rays = scene.camera.rays(opts.width, opts.height);
     let width = opts.width as usize;
-    let eye = (rays.eye - p.origin).as_vec3();
-    let eye = V3::new(eye.x, eye.y, eye.z);
-    let shows_inside = |i: usize| {
-        let dir = rays.dir((i % width) as f64, (i / width) as f64).as_vec3();
-        let dir = V3::new(dir.x, dir.y, dir.z);
-        let t = reference.depth[i];
-        let spacing = t.next_up() - t;
-        (-CONFIRM_SPAN..=CONFIRM_SPAN).any(|k| (p.dist)(&(eye + dir * (t + k as f32 * spacing))) < 0.0)
+    let eye = V3::<T>::splat(rays.eye - p.origin);
+    let inside = |i: usize| {
+        let dir = V3::<T>::splat(rays.dir((i % width) as f64, (i / width) as f64));
+        let t = T::splat(depth[i] as f64);
+        // Whole spacings of an f32: exact in both lane types, so `t` plus one rounds once.
+        let spacing = (depth[i].next_up() - depth[i]) as f64;
+        (-CONFIRM_SPAN..=CONFIRM_SPAN)
+            .any(|k| T::any((p.dist)(&(eye + dir * (t + T::splat(k as f64 * spacing)))).lt(T::zero())))
     };
-    missed.into_iter().filter(|&i| !shows_inside(i)).collect()
+    pixels.iter().map(|&i| inside(i)).collect()
 }
 
 /// One reference render of `scene` with `max_steps`.
@@ -195,5 +188,7 @@ fn reference_prepared(scene: &Scene) -> Prepared<f64> {
     let mut p = Prepared::<f64>::new(scene);
     p.bisect = 48;
     p.cull = false;
+    // The reference's rules stay the plain ones: its outcome does not move with the fast path's.
+    p.slopes = false;
     p
 }
