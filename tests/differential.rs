@@ -405,3 +405,16 @@ fn fuzz_finding_a_shell_of_warped_repeated_spheres_at_the_far_clip() {
         0xc1, 0x29, 0x28, 0x0e, 0x80, 0x00, 0x00, 0x00, 0x28, 0x00, 0xd8, 0x99, 0x3f, 0x29, 0x08,
     ]);
 }
+
+/// The random-scene fuzz target's sixteenth finding (session 17, replaying the corpus after
+/// over-relaxation became sized by the slope): a torus beside twelve 5 cm spheres, 0.116 %: rays
+/// through the torus' hole missed it. A step of 1.9·d passed the torus and landed past the end of
+/// the ray's interval (the scene's box), where a lane stops without another evaluation, so the
+/// overlap test that undoes an overshoot never ran. An over-relaxed step that would reach the
+/// ray's end is now the safe step `d`.
+#[test]
+fn fuzz_finding_an_overshoot_past_the_end_of_the_ray() {
+    octomarch::fuzzing::differential::differential_property(&[
+        0x72, 0x00, 0x27, 0xe6, 0x1c, 0xe5, 0x5e, 0x2b, 0x0e, 0x2b, 0x0e, 0x14, 0x14, 0x2b, 0x2b,
+    ]);
+}

@@ -301,7 +301,7 @@ impl<T: Real> LaneState<T> {
                 self.refined_step(d, (ok, close), eps, GapEnds::none(), m)
             }
         } else {
-            (ok & d.lt(eps), self.w * d, T::mask_splat(false))
+            (ok & d.lt(eps), self.relaxed_step(d, m), T::mask_splat(false))
         };
         self.hit = self.hit | h;
         ok = ok & !h;
@@ -420,7 +420,7 @@ impl<T: Real> LaneState<T> {
         // At least two spacings of the lane type at `t`: ε/64 of the f32 floor of ε is less than
         // one, and the step would not move the ray.
         let fine_step = d.max(eps * T::splat(FINE_STEP)).max(self.t * T::splat(2.0 * T::EPSILON));
-        let ordinary = T::select(fine, fine_step, self.w * d);
+        let ordinary = T::select(fine, fine_step, self.relaxed_step(d, m));
         let probe_step = self.probe_step(d, eps, m);
         let step =
             T::select(into_gap | fine_from, to_gap, T::select(look_miss, back, T::select(probe, probe_step, ordinary)));
@@ -434,6 +434,16 @@ impl<T: Real> LaneState<T> {
         let kept = (gap | look_miss) & !given_up;
         self.reach = T::select(probe, doubled, T::select(kept, self.reach, T::splat(PROBE)));
         (h, step, aside)
+    }
+
+    /// The over-relaxed step `ω·d`, or the safe `d` where `ω·d` would reach the ray's end: a lane
+    /// that reaches it stops without another evaluation, so an overshoot past a surface just
+    /// before the end would go unchecked (a torus that a step of 1.9·d passed, the scene's box
+    /// ending before the point after it: the fuzz target's sixteenth finding).
+    #[inline(always)]
+    fn relaxed_step(&self, d: T, m: &MarchParams<T>) -> T {
+        let relaxed = self.w * d;
+        if m.omega > 1.0 { T::select((self.t + relaxed).ge(self.t1), d, relaxed) } else { relaxed }
     }
 
     /// How fast the distance fell per unit of `t` over the step to this point (distance `d`):

@@ -141,7 +141,10 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
             }
             let eps: f32 = epsilon_at(t, eps_rel);
             var h: bool = false;
-            var advance: f32 = w * d;
+            // Over-relaxed, but only a safe step where that would reach the ray's end, after
+            // which nothing checks it (LaneState::relaxed_step).
+            let relaxed: f32 = select(w * d, d, OVER_RELAX && t + w * d >= t1);
+            var advance: f32 = relaxed;
             var aside: bool = false;
             if (REFINE) {
                 // A hit is inside, and only inside (LaneState::step).
@@ -217,7 +220,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     looks_left = min(looks_left + reach * LOOKS_PER_PROBE_REACH, MORE_LOOKS);
                 }
                 aside = probe || gap || look_miss || marching_fine;
-                let ordinary: f32 = select(w * d, max(max(d, eps * FINE_STEP), t * 2.0 * 1.1920929e-7), marching_fine);
+                let ordinary: f32 = select(relaxed, max(max(d, eps * FINE_STEP), t * 2.0 * 1.1920929e-7), marching_fine);
                 // A probe aims past the surface the closing rate predicts (LaneState::probe_step).
                 var probe_step: f32 = d + eps * reach;
                 if (SLOPES) {
