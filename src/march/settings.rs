@@ -34,7 +34,9 @@ pub struct MarchSettings {
     pub min_dist: f64,
     /// Rays reaching this distance miss.
     pub max_dist: f64,
-    /// Over-relaxation factor in [1, 2).
+    /// Over-relaxation factor in [1, 2). Above 1, where steps read the slope
+    /// ([`MarchParams::slopes`](super::MarchParams::slopes)), it is the first step's and later
+    /// steps are sized by how fast the distance falls ([`OMEGA_MARGIN`](super::OMEGA_MARGIN)).
     pub omega: f64,
     /// What a ray still marching at the step cap becomes.
     pub step_cap: StepCap,
