@@ -192,11 +192,14 @@ pub use lanes::{MAX_LANES, Pair, Real, SimdLanes, V3, Vec3x8, f32x8, f32x16, sim
 // 3. Packets of rays: generation and sphere tracing.
 pub use camera::{LaneRays, RayGen};
 pub use march::{
-    AIM_PAST, AIM_RATE, BATCH, CAP_HIT_FACTOR, CONVERGED, EpsilonMode, FINE_SLOPE, FINE_STEP, GRAZING_CHECK,
-    LOOKS_PER_PROBE_REACH, MORE_LOOKS, MarchParams, MarchSettings, NARROW, OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX,
-    RayBatch, SettingsError, StepCap, Strategy, TileCost, TileMarcher,
+    AIM_PAST, AIM_RATE, BATCH, CAP_HIT_FACTOR, CONVERGED, EARLY_PROBE, EpsilonMode, FINE_SLOPE, FINE_STEP,
+    GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, MarchParams, MarchSettings, NARROW, OMEGA_MARGIN, OMEGA_MAX,
+    PROBE, PROBE_MAX, RayBatch, SettingsError, StepCap, Strategy, TileCost, TileMarcher,
 };
-pub use shade::{AO_REACH, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, penumbra_reference, soft_shadow};
+pub use shade::{
+    AO_REACH, GRAZING_NORMAL, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, facing, penumbra_reference,
+    soft_shadow,
+};
 
 // 4. Rendering: tiles over the cores, shading, the frame and its statistics.
 pub use render::{

@@ -49,6 +49,16 @@ pub const AIM_PAST: f64 = 0.25;
 /// predicts no crossing; the probe keeps its reach.
 pub const AIM_RATE: f64 = 0.05;
 
+/// With [`MarchParams::slopes`] and refinement, a ray probes from as far as this many ε(t) from
+/// the surface, not only from within ε(t), wherever the last step's closing rate puts the
+/// surface within a probe's longest reach ([`PROBE_MAX`], [`AIM_PAST`] past it included). Each
+/// step of the approach divides the distance by about 6 on Part 6 (rays meet its faces at
+/// c ≈ 0.75), so the last one or two steps before the ray came within ε were spent where a probe
+/// already lands inside: probing from 16 ε took 6 % fewer evaluations on Part 6 at 1080p and 7 %
+/// on Part 1 (64 ε: 0.4 % fewer still, the reach being what limits it). A probe that lands outside
+/// is looked behind as any other.
+pub const EARLY_PROBE: f64 = 16.0;
+
 /// With refinement on, a look into a probe's gap that misses this close to a surface (in hit
 /// thresholds ε(t)) may have landed beside a narrow dip, and looks on (see [`MORE_LOOKS`]). It is
 /// not a hit by itself, under any bound: a hit is a crossing. Under warps and strong non-uniform
@@ -183,6 +193,25 @@ impl<T: Real> GapEnds<T> {
     }
 }
 
+/// Where a probe aims ([`LaneState::aim`]).
+#[derive(Clone, Copy)]
+struct Aim<T: Real> {
+    /// Lanes whose last step's closing rate predicts the surface.
+    aimed: T::Mask,
+    /// The probe's step there (within the reach rules of [`AIM_PAST`]).
+    at: T,
+    /// Lanes that probe from here although further than ε(t) ([`EARLY_PROBE`]).
+    early: T::Mask,
+}
+
+/// The over-relaxation of a ray's first step: with [`MarchParams::slopes`] none (1), since no
+/// slope is known yet to size it; a fixed ω = 1.2 from the cone's start overshot on 55 % of Part
+/// 6's hits, each an evaluation undone (2.5 % of its evaluations, 3.4 % of Part 1's).
+#[inline]
+fn first_omega<T: Real>(m: &MarchParams<T>) -> f64 {
+    if m.slopes { 1.0 } else { m.omega }
+}
+
 impl<T: Real> LaneState<T> {
     /// Rays starting at `t0` in the lanes of `active` that have a non-empty interval.
     #[inline]
@@ -194,7 +223,7 @@ impl<T: Real> LaneState<T> {
             hit: T::mask_splat(false),
             steps: T::zero(),
             exhausted: T::mask_splat(false),
-            w: T::splat(m.omega),
+            w: T::splat(first_omega(m)),
             prev_d: T::zero(),
             prev_step: T::zero(),
             last_step: T::zero(),
@@ -228,7 +257,7 @@ impl<T: Real> LaneState<T> {
         // The rest is state only some rules touch: where a rule is off its fields keep the
         // values `new` gave them, whatever the lane's earlier rays did.
         if m.omega > 1.0 {
-            self.w = T::select(fresh, T::splat(m.omega), self.w);
+            self.w = T::select(fresh, T::splat(first_omega(m)), self.w);
         }
         if m.step_cap == StepCap::Best {
             self.best_err = T::select(fresh, T::splat(f64::INFINITY), self.best_err);
@@ -263,6 +292,9 @@ impl<T: Real> LaneState<T> {
         let active = self.active;
         self.steps = self.steps + T::select(active, one, zero);
         let mut ok = active;
+        // How fast the last step closed in (meaningful where `prev_step > 0`, after the overshoot
+        // test below, which clears `prev_step` where it undoes a step).
+        let mut rate = T::zero();
         if m.omega > 1.0 {
             let fail = active & (d.abs() + self.prev_d.abs()).lt(self.prev_step);
             // Back to the last point known safe; the next step evaluates there.
@@ -273,10 +305,13 @@ impl<T: Real> LaneState<T> {
             if m.slopes {
                 // The step from here, sized by how fast the last one closed in (OMEGA_MARGIN);
                 // after an overshoot the one step from the safe point is not over-relaxed.
-                let rate = self.closing_rate(d).max(zero).min(one);
-                let w = (T::splat(2.0 * OMEGA_MARGIN) / (one + rate)).max(one).min(T::splat(OMEGA_MAX));
+                rate = self.closing_rate(d);
+                let w =
+                    (T::splat(2.0 * OMEGA_MARGIN) / (one + rate.max(zero).min(one))).max(one).min(T::splat(OMEGA_MAX));
                 self.w = T::select(ok & self.prev_step.gt(zero), w, self.w);
             }
+        } else if m.slopes {
+            rate = self.closing_rate(d);
         }
         if m.step_cap == StepCap::Best {
             let err = d / self.t.max(T::splat(1e-30));
@@ -296,9 +331,9 @@ impl<T: Real> LaneState<T> {
             // alone, with the probe and look masks known false (the selects fold away).
             if T::any(ok & (self.probing | self.looking | self.fine)) {
                 let ends = self.resolve_gap(d, ok, close, near, eps);
-                self.refined_step(d, (ok, close), eps, ends, m)
+                self.refined_step((d, rate), (ok, close), eps, ends, m)
             } else {
-                self.refined_step(d, (ok, close), eps, GapEnds::none(), m)
+                self.refined_step((d, rate), (ok, close), eps, GapEnds::none(), m)
             }
         } else {
             (ok & d.lt(eps), self.relaxed_step(d, m), T::mask_splat(false))
@@ -376,13 +411,14 @@ impl<T: Real> LaneState<T> {
         GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap: dip - self.t }
     }
 
-    /// The rest of a refined step for the lanes of `ok`, after their probes and looks (`ends`):
-    /// hits, the next probes, and the step of every lane. Returns the hits, the steps, and the
-    /// lanes whose step is a probe or a look (not an over-relaxed step).
+    /// The rest of a refined step for the lanes of `ok`, after their probes and looks (`ends`),
+    /// the distance being `d` and the last step's closing rate `rate`: hits, the next probes, and
+    /// the step of every lane. Returns the hits, the steps, and the lanes whose step is a probe
+    /// or a look (not an over-relaxed step).
     #[inline(always)]
     fn refined_step(
         &mut self,
-        d: T,
+        (d, rate): (T, T),
         (ok, close): (T::Mask, T::Mask),
         eps: T,
         ends: GapEnds<T>,
@@ -401,7 +437,8 @@ impl<T: Real> LaneState<T> {
         let started_inside = inside & self.steps.le(T::one());
         let (at, d_at) = (T::select(crossed, self.probe_from, self.t), T::select(crossed, self.probe_d, d));
         self.t = T::select(h, at + T::select(started_inside, T::zero(), d_at), self.t);
-        let probe = plain & !inside & !fine & d.lt(eps);
+        let aim = self.aim(d, eps, rate, m);
+        let probe = plain & !inside & !fine & (d.lt(eps) | aim.early);
         let back = self.look_from - self.t;
         let into_gap = gap | look_on;
         self.looking = into_gap;
@@ -421,7 +458,7 @@ impl<T: Real> LaneState<T> {
         // one, and the step would not move the ray.
         let fine_step = d.max(eps * T::splat(FINE_STEP)).max(self.t * T::splat(2.0 * T::EPSILON));
         let ordinary = T::select(fine, fine_step, self.relaxed_step(d, m));
-        let probe_step = self.probe_step(d, eps, m);
+        let probe_step = T::select(aim.aimed, aim.at, d + eps * self.reach);
         let step =
             T::select(into_gap | fine_from, to_gap, T::select(look_miss, back, T::select(probe, probe_step, ordinary)));
         // A fine march ends at its end (kept in `look_from`) or on a hit.
@@ -454,19 +491,21 @@ impl<T: Real> LaneState<T> {
         (self.prev_d - d) / self.prev_step.max(T::splat(1e-30))
     }
 
-    /// The step of a probe from this point (distance `d`, within ε of a surface): `d` plus its
-    /// reach, or, with [`MarchParams::slopes`], to [`AIM_PAST`] beyond the surface the closing
-    /// rate predicts, within [`PROBE_MAX`].
+    /// Where a probe from this point (distance `d`) would aim by the closing rate `rate` of the
+    /// last step ([`AIM_PAST`]), and whether the ray probes from here already ([`EARLY_PROBE`]).
+    /// Without [`MarchParams::slopes`] no lane aims: probes reach `d` plus their reach.
     #[inline(always)]
-    fn probe_step(&self, d: T, eps: T, m: &MarchParams<T>) -> T {
-        let reach = d + eps * self.reach;
+    fn aim(&self, d: T, eps: T, rate: T, m: &MarchParams<T>) -> Aim<T> {
         if !m.slopes {
-            return reach;
+            let no = T::mask_splat(false);
+            return Aim { aimed: no, at: d, early: no };
         }
-        let rate = self.closing_rate(d);
         let aimed = self.prev_step.gt(T::zero()) & rate.gt(T::splat(AIM_RATE));
         let to_surface = d / rate.max(T::splat(AIM_RATE)) + eps * T::splat(AIM_PAST);
-        T::select(aimed, to_surface.max(reach).min(d + eps * T::splat(PROBE_MAX)), reach)
+        let longest = d + eps * T::splat(PROBE_MAX);
+        let at = to_surface.max(d + eps * self.reach).min(longest);
+        let early = aimed & d.lt(eps * T::splat(EARLY_PROBE)) & to_surface.le(longest);
+        Aim { aimed, at, early }
     }
 
     /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet
@@ -536,13 +575,16 @@ impl<T: Real> LaneState<T> {
 
     /// Whether the active lanes can be handed to another marcher now, which starts them afresh
     /// from [`safe_t`](Self::safe_t): none is in the middle of a run of probes, and none has
-    /// dropped its over-relaxation (state a fresh march would not know, and which decides where
-    /// a ray that runs along a surface ends).
+    /// state a fresh march would not know that decides its next steps: a dropped
+    /// over-relaxation (which decides where a ray that runs along a surface ends) or, with
+    /// [`MarchParams::slopes`], the last step that sizes the next.
     #[inline]
     pub fn can_hand_off(&self, m: &MarchParams<T>) -> bool {
-        // With slopes, a ray's next step depends on its last one, which a fresh march lacks.
-        let mid_slope = if m.slopes { self.prev_step.gt(T::zero()) } else { T::mask_splat(false) };
-        !T::any(self.active & (self.probing | self.looking | self.fine | self.w.lt(T::splat(m.omega)) | mid_slope))
+        // With slopes, a ray's next step depends on its last one, which a fresh march lacks;
+        // after a probe, a look or an undone step there is none, and the fresh march's first
+        // step differs only in not being over-relaxed.
+        let own_w = if m.slopes { self.prev_step.gt(T::zero()) } else { self.w.lt(T::splat(m.omega)) };
+        !T::any(self.active & (self.probing | self.looking | self.fine | own_w))
     }
 
     /// The last point known safe for the active lanes (after an over-relaxed step `t` may lie

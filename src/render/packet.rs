@@ -7,7 +7,7 @@ use super::{Phase, Prepared, Stats, View};
 use crate::compile::{Eval, TileTree};
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
-use crate::shade::{ShadowRays, ambient_occlusion, normal, penumbra_reference, shade_material, soft_shadow};
+use crate::shade::{ShadowRays, ambient_occlusion, facing, normal, penumbra_reference, shade_material, soft_shadow};
 use glam::DVec3;
 
 /// What every packet of a band shares, made once per band.
@@ -102,7 +102,7 @@ pub(crate) fn shade_packet<T: Real>(
             // thinner than the stencil, whose gradient is the far face's) it is turned around.
             // The article's hits (`d < ε`, outside) keep the gradient: beside a silhouette it
             // does face away, and the article shades it so.
-            nrm = if ctx.params.refine { V3::select(n.dot(dir).gt(T::zero()), -n, n) } else { n };
+            nrm = if ctx.params.refine { facing(n, dir) } else { n };
             stats.sdf_evals += e as u64 * T::LANES as u64;
             clock.lap(stats, Phase::Normals);
         }

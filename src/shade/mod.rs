@@ -9,7 +9,7 @@ mod phong;
 mod shadow;
 
 pub use fog::Fog;
-pub use normals::{NormalMode, NormalSettings, normal};
+pub use normals::{GRAZING_NORMAL, NormalMode, NormalSettings, facing, normal};
 pub use occlusion::{AO_REACH, ambient_occlusion};
 pub use penumbra::{PENUMBRA_TOLERANCE, penumbra_reference};
 pub use phong::{Light, Lighting, shade_material};

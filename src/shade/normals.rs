@@ -68,3 +68,49 @@ pub fn normal<T: Real>(f: &Eval<T>, p: V3<T>, s: &NormalSettings) -> (V3<T>, u32
         }
     }
 }
+
+/// A crossing's normal whose gradient faces along the ray by less than this cosine is a grazing
+/// hit's, tilted past the tangent by rounding (a ray at the horizon of a planet 10⁴ across, where
+/// the distance is at f32's resolution: its gradient faced along the ray by 5e-5); [`facing`]
+/// reflects it across the plane normal to the ray, which keeps it nearly as it is, rather than
+/// turning it around, which shaded such horizon pixels from below.
+pub const GRAZING_NORMAL: f64 = 0.01;
+
+/// The normal of a crossing (a refined hit, where the ray enters the solid) whose gradient is
+/// `n`, along the unit ray direction `dir`: facing the ray. A gradient facing along it is the
+/// far face's of a sheet thinner than the stencil and is turned around, or, by less than
+/// [`GRAZING_NORMAL`], a grazing hit's tilted by rounding, and is reflected.
+#[inline]
+pub fn facing<T: Real>(n: V3<T>, dir: V3<T>) -> V3<T> {
+    let along = n.dot(dir);
+    let turned = V3::select(along.lt(T::splat(GRAZING_NORMAL)), n - dir * (along + along), -n);
+    V3::select(along.gt(T::zero()), turned, n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// `facing` for one f64 lane.
+    fn faced(n: DVec3, dir: DVec3) -> DVec3 {
+        facing(V3::<f64>::splat(n), V3::<f64>::splat(dir)).lane(0)
+    }
+
+    #[test]
+    fn crossings_normals_face_the_ray() {
+        let dir = DVec3::new(0.0, 0.0, -1.0);
+        // Already facing the ray: kept.
+        let n = DVec3::new(0.6, 0.0, 0.8);
+        assert_eq!(faced(n, dir), n);
+        // A far face's gradient: turned around.
+        let far = DVec3::new(0.6, 0.0, -0.8);
+        assert_eq!(faced(far, dir), -far);
+        // A grazing hit's gradient, tilted past the tangent by rounding: reflected, so it keeps
+        // its direction (up) and faces the ray by as little as it faced along it.
+        let grazing = DVec3::new(0.0, 1.0, -5e-5).normalize();
+        let r = faced(grazing, dir);
+        assert!(r.y > 0.999 && r.dot(dir) < 0.0 && (r.dot(dir) + grazing.dot(dir)).abs() < 1e-12, "{r}");
+        assert!((r.length() - 1.0).abs() < 1e-12);
+    }
+}

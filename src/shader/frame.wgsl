@@ -2,8 +2,9 @@
 // each the shader twin of the CPU's code for one lane (src/march/state.rs, src/shade). The scene's
 // tree (`sdf`, `material_id`), its settings (`c_*`, constants) and its lights and materials are
 // generated in front of this file, and so are the march's rule constants (PROBE, PROBE_MAX,
-// OMEGA_MARGIN, OMEGA_MAX, AIM_PAST, AIM_RATE, CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH, NARROW, FINE_STEP,
-// FINE_SLOPE, CAP_HIT_FACTOR, EPS_FLOOR: src/march's, written from Rust). Points are relative to the
+// OMEGA_MARGIN, OMEGA_MAX, AIM_PAST, AIM_RATE, EARLY_PROBE, CONVERGED, MORE_LOOKS, LOOKS_PER_PROBE_REACH,
+// NARROW, FINE_STEP, FINE_SLOPE, CAP_HIT_FACTOR, EPS_FLOOR: src/march's; GRAZING_NORMAL: src/shade's;
+// written from Rust). Points are relative to the
 // camera's eye, which is the origin.
 
 // What a march found (march::MarchResult for one ray).
@@ -93,7 +94,8 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     var hit: bool = false;
     var exhausted: bool = false;
     var steps: f32 = 0.0;
-    var w: f32 = c_omega();
+    // With slopes the first step is not over-relaxed (no slope sizes it yet: first_omega).
+    var w: f32 = select(c_omega(), 1.0, SLOPES);
     var prev_d: f32 = 0.0;
     var prev_step: f32 = 0.0;
     var last_step: f32 = 0.0;
@@ -201,7 +203,14 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                     let started_inside: bool = inside && steps <= 1.0;
                     t = select(t, probe_from, crossed) + select(select(d, probe_d, crossed), 0.0, started_inside);
                 }
-                let probe: bool = plain && !inside && !marching_fine && d < eps;
+                // A probe aims past the surface the closing rate predicts, and may start from up
+                // to EARLY_PROBE ε where that lies within its longest reach (LaneState::aim).
+                let rate: f32 = (prev_d - d) / max(prev_step, 1e-30);
+                let aimed: bool = SLOPES && prev_step > 0.0 && rate > AIM_RATE;
+                let to_surface: f32 = d / max(rate, AIM_RATE) + eps * AIM_PAST;
+                let longest: f32 = d + eps * PROBE_MAX;
+                let early: bool = aimed && d < eps * EARLY_PROBE && to_surface <= longest;
+                let probe: bool = plain && !inside && !marching_fine && (d < eps || early);
                 if (fine_from) {
                     look_from = fine_to;
                 }
@@ -221,14 +230,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 }
                 aside = probe || gap || look_miss || marching_fine;
                 let ordinary: f32 = select(relaxed, max(max(d, eps * FINE_STEP), t * 2.0 * 1.1920929e-7), marching_fine);
-                // A probe aims past the surface the closing rate predicts (LaneState::probe_step).
-                var probe_step: f32 = d + eps * reach;
-                if (SLOPES) {
-                    let rate: f32 = (prev_d - d) / max(prev_step, 1e-30);
-                    let to_surface: f32 = d / max(rate, AIM_RATE) + eps * AIM_PAST;
-                    let aimed: f32 = min(max(to_surface, probe_step), d + eps * PROBE_MAX);
-                    probe_step = select(probe_step, aimed, prev_step > 0.0 && rate > AIM_RATE);
-                }
+                let probe_step: f32 = select(d + eps * reach, min(max(to_surface, d + eps * reach), longest), aimed);
                 advance = select(select(select(ordinary, probe_step, probe), back, look_miss), to_gap, into_gap || fine_from);
                 // A fine march ends at its end (kept in look_from) or on a hit.
                 fine = fine_from || (marching_fine && !inside && t + advance < look_from);
@@ -479,9 +481,12 @@ fn render_pixel(x: f32, y: f32, res: vec2<f32>) -> Pixel {
         let p: vec3<f32> = dir * m.t;
         var n: vec3<f32> = vec3(0.0);
         if (NEEDS_NORMALS) {
-            // Facing the ray where hits are crossings, as shade_packet's.
+            // Facing the ray where hits are crossings, as shade_packet's (shade::facing:
+            // reflected where it faces along the ray by less than GRAZING_NORMAL).
             let g: vec3<f32> = normal_at(p);
-            n = select(g, -g, REFINE && dot(g, dir) > 0.0);
+            let along: f32 = dot(g, dir);
+            let turned: vec3<f32> = select(-g, g - dir * (2.0 * along), along < GRAZING_NORMAL);
+            n = select(g, turned, REFINE && along > 0.0);
         }
         let c: vec3<f32> = hit_colour(p, n, m.t);
         if (!(is_nan(c.x) || is_nan(c.y) || is_nan(c.z))) {

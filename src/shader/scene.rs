@@ -6,13 +6,13 @@
 use super::numbers::{Numbers, literal};
 use super::tree::TreeCode;
 use crate::march::{
-    AIM_PAST, AIM_RATE, CAP_HIT_FACTOR, CONVERGED, FINE_SLOPE, FINE_STEP, LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW,
-    OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX, StepCap,
+    AIM_PAST, AIM_RATE, CAP_HIT_FACTOR, CONVERGED, EARLY_PROBE, FINE_SLOPE, FINE_STEP, LOOKS_PER_PROBE_REACH,
+    MORE_LOOKS, NARROW, OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX, StepCap,
 };
 use crate::render::View;
 use crate::scene::Scene;
 use crate::sdf::{Material, Sdf, relocate, simplify};
-use crate::shade::NormalMode;
+use crate::shade::{GRAZING_NORMAL, NormalMode};
 use glam::DVec3;
 use std::fmt::Write;
 
@@ -113,6 +113,8 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
         ("OMEGA_MAX", OMEGA_MAX),
         ("AIM_PAST", AIM_PAST),
         ("AIM_RATE", AIM_RATE),
+        ("EARLY_PROBE", EARLY_PROBE),
+        ("GRAZING_NORMAL", GRAZING_NORMAL),
         ("CONVERGED", CONVERGED),
         ("MORE_LOOKS", MORE_LOOKS),
         ("LOOKS_PER_PROBE_REACH", LOOKS_PER_PROBE_REACH),
