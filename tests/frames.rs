@@ -107,7 +107,11 @@ fn ray_stream_matches_packet_marching() {
         // passes a rim: measured here, one pixel of stress/union400 (49.4 dB), every other scene
         // 75 dB or more with equal hit masks.
         assert!(mismatch <= 0.0005 && db >= 45.0, "{name}: {:.3} % mismatch, {db:.1} dB", mismatch * 100.0);
-        assert!(streamed.stats.lane_slots <= packets.stats.lane_slots, "{name}: the stream fills more lanes");
+        // A stream waits for a few idle lanes before refilling them (`MarchParams::refill_wait`,
+        // four for trees this small): on a frame of a few short rays (stress/tiny_far_sphere) that
+        // filled 3 % more slots than packets, everywhere else 3-49 % fewer.
+        let slots = streamed.stats.lane_slots as f64 / packets.stats.lane_slots as f64;
+        assert!(slots <= 1.05, "{name}: the stream fills {slots:.3} times the lanes packets fill");
     }
 }
 

@@ -63,6 +63,24 @@ pub struct MarchParams<T> {
     /// Steps the rays took before this march (a ray handed on from a packet): where the grazing
     /// checks' count starts.
     pub steps_before: u32,
+    /// A ray stream refills its idle lanes once this many are idle (1: as soon as one is), or
+    /// once its queue is empty. Refilling costs scalar work, gathering rays and resetting lane
+    /// state, that a small tree's evaluation does not outweigh (see [`refill_wait`]).
+    pub refill_wait: u32,
+}
+
+/// Tree size (nodes evaluated a step) at which a ray stream refills a lane as soon as it idles;
+/// smaller trees wait for `REFILL_NODES / nodes` idle lanes, up to four. Measured on the 2-core
+/// test machine, one thread: Part 6 (15.6 nodes a step) 5 % faster waiting for 4 (2: 2 %, 6: the
+/// same as 4) though it takes 3 % more evaluations; the showcase (17 nodes) the same either way;
+/// union400 (604 nodes) 8 % slower waiting for 4.
+pub const REFILL_NODES: f64 = 64.0;
+
+/// The idle lanes a ray stream waits for before refilling them, for a tree evaluating `nodes`
+/// nodes a step (see [`REFILL_NODES`]).
+#[inline]
+pub fn refill_wait(nodes: f64) -> u32 {
+    (REFILL_NODES / nodes.max(1.0)).round().clamp(1.0, 4.0) as u32
 }
 
 impl<T: Real> MarchParams<T> {
@@ -83,6 +101,7 @@ impl<T: Real> MarchParams<T> {
             grazing_check: s.grazing_check(),
             slopes: true,
             steps_before: 0,
+            refill_wait: 1,
         }
     }
     /// The hit threshold at distance `t`.

@@ -1,12 +1,13 @@
-//! The ray stream: a batch of rays marched through the lanes of one packet, each lane taking the
-//! next ray of the queue as soon as its own stops.
+//! The ray stream: a batch of rays marched through the lanes of one packet, idle lanes taking the
+//! next rays of the queue once a few of them (or one, for a large tree) have stopped.
 //!
 //! Why: a 4×2 packet marches until its slowest lane stops while the others idle, and near
-//! silhouettes one grazing ray can keep seven lanes idle for dozens of steps. Here a lane idles
-//! only once the queue is empty. Each ray's arithmetic is the packet marcher's (both drive
-//! [`LaneState`]), so the outcome of a ray does not depend on the lane or the neighbours it was
-//! marched with. Refilling lanes costs scalar work every step, so the stream pays only where a
-//! packet evaluation is expensive (see the renderer's choice).
+//! silhouettes one grazing ray can keep seven lanes idle for dozens of steps. Here lanes idle
+//! only briefly, or once the queue is empty. Each ray's arithmetic is the packet marcher's (both
+//! drive [`LaneState`]), so the outcome of a ray does not depend on the lane or the neighbours it
+//! was marched with. Refilling lanes costs scalar work, so the stream pays only where a packet
+//! evaluation is expensive (see the renderer's choice), and refills lanes together where it is
+//! not expensive enough to refill each at once ([`MarchParams::refill_wait`]).
 
 use super::{LaneState, MarchParams, RayBatch};
 use crate::compile::Eval;
@@ -28,7 +29,8 @@ pub struct StreamStats {
 /// Marches the queued rays of `batch` from `origin` and writes their outcomes into it (the
 /// [`TileMarcher`](super::TileMarcher)'s stream strategy queues them).
 ///
-/// Idle lanes take new rays before every evaluation while the queue lasts. Once it is empty and
+/// Idle lanes take new rays before an evaluation once [`MarchParams::refill_wait`] of them are
+/// idle, while the queue lasts. Once it is empty and
 /// no more than [`MarchParams::handoff`] lanes are still marching, those rays are handed back in
 /// [`StreamStats::pending`]. Bisection (the reference's) is left to the caller: it needs only the
 /// hit points.
@@ -42,7 +44,10 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
     let mut dir = V3::<T>::splat(DVec3::ZERO);
     loop {
         let idle = T::LANE_BITS & !T::bitmask(s.active);
-        if idle != 0 {
+        // Refilled together once enough lanes idle (MarchParams::refill_wait), or stored at once
+        // when no ray is left to refill them with.
+        let due = idle.count_ones() >= m.refill_wait.min(T::LANES as u32) || next >= batch.queued;
+        if idle != 0 && due {
             store(batch, &slot, idle & held, &s);
             held &= !idle;
             if next < batch.queued {

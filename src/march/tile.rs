@@ -14,7 +14,7 @@ use glam::DVec3;
 pub enum Strategy {
     /// Packet by packet, each marched until its last lane stops (or hands it back).
     Packets,
-    /// One stream: a lane takes the next ray of the tile as soon as its own stops (pays where an
+    /// One stream: idle lanes take the next rays of the tile as their own stop (pays where an
     /// evaluation costs more than the scalar work of refilling a lane: large trees).
     Stream,
 }
@@ -128,6 +128,7 @@ impl<T: Real> TileMarcher<'_, T> {
             grazing_check: m.grazing_check,
             slopes: m.slopes,
             steps_before: 0,
+            refill_wait: 1,
         }
     }
 

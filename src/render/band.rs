@@ -12,7 +12,7 @@ use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
-use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts};
+use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts, refill_wait};
 use crate::sdf::{Aabb, Ball, RayClip};
 use crate::shade::AO_REACH;
 use glam::DVec3;
@@ -371,7 +371,11 @@ fn march_tile<T: Real>(
     clock.lap(stats, Phase::Setup);
     let strategy = if band.p.stream { Strategy::Stream } else { Strategy::Packets };
     // A tile whose pruned tree dropped the scene's warps reads slopes like any other.
-    let params = MarchParams { slopes: band.p.slopes && !tree.warped, ..*band.packets.params };
+    let params = MarchParams {
+        slopes: band.p.slopes && !tree.warped,
+        refill_wait: refill_wait(tree.nodes as f64),
+        ..*band.packets.params
+    };
     let marcher = TileMarcher { dist: tree.dist, single: tree.single, origin: band.origin, params: &params, strategy };
     let cost = marcher.march(b, rays);
     stats.sdf_evals += cost.evals;
