@@ -539,6 +539,11 @@ impl<T: Real> LaneState<T> {
             return 0;
         }
         let (period, taken) = (T::splat(m.grazing_check as f64), self.steps + T::splat(m.steps_before as f64));
+        // Most rays stop long before their first check: a comparison decides that, and the
+        // division below is taken only where a ray has gone that far (a stream asks every step).
+        if !T::any(self.active & taken.ge(period)) {
+            return 0;
+        }
         let due = self.active & self.steps.gt(T::zero()) & (taken - period * (taken / period).floor()).lt(T::one());
         if !T::any(due) {
             return 0;
