@@ -35,8 +35,9 @@ pub struct MarchSettings {
     /// Rays reaching this distance miss.
     pub max_dist: f64,
     /// Over-relaxation factor in [1, 2). Above 1, where steps read the slope
-    /// ([`MarchParams::slopes`](super::MarchParams::slopes)), it is the first step's and later
-    /// steps are sized by how fast the distance falls ([`OMEGA_MARGIN`](super::OMEGA_MARGIN)).
+    /// ([`MarchParams::slopes`](super::MarchParams::slopes)), it turns on steps sized by how fast
+    /// the distance falls ([`OMEGA_MARGIN`](super::OMEGA_MARGIN)), a ray's first step being not
+    /// over-relaxed; elsewhere (trees that twist or bend) it is the fixed factor.
     pub omega: f64,
     /// What a ray still marching at the step cap becomes.
     pub step_cap: StepCap,
