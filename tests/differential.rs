@@ -418,3 +418,16 @@ fn fuzz_finding_an_overshoot_past_the_end_of_the_ray() {
         0x72, 0x00, 0x27, 0xe6, 0x1c, 0xe5, 0x5e, 0x2b, 0x0e, 0x2b, 0x0e, 0x14, 0x14, 0x2b, 0x2b,
     ]);
 }
+
+/// The random-scene fuzz target's seventeenth finding (session 18, replaying the corpus on a
+/// build that aimed probes ε/2 past the surface the slope predicts instead of ε/4): a sphere of
+/// radius 0.05 hollowed to a shell 4.35e-6 thick, seen from 0.9 away, 0.405 % (1.0 ε: 0.926 %).
+/// Probes from up to `EARLY_PROBE` ε away that aim further past the predicted surface cross such
+/// a shell and land outside beyond it, and the looks into their gaps miss it. With `AIM_PAST` =
+/// ε/4 it is 0 %.
+#[test]
+fn fuzz_finding_a_shell_thinner_than_an_aimed_probe_passes() {
+    octomarch::fuzzing::differential::differential_property(&[
+        0x1f, 0x31, 0x03, 0xff, 0xff, 0xff, 0x0f, 0x00, 0x00, 0x00, 0x03,
+    ]);
+}
