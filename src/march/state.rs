@@ -196,10 +196,8 @@ impl<T: Real> GapEnds<T> {
 /// Where a probe aims ([`LaneState::aim`]).
 #[derive(Clone, Copy)]
 struct Aim<T: Real> {
-    /// Lanes whose last step's closing rate predicts the surface.
-    aimed: T::Mask,
-    /// The probe's step there (within the reach rules of [`AIM_PAST`]).
-    at: T,
+    /// The probe's step: `d` plus its reach, or where the slope puts the surface ([`AIM_PAST`]).
+    step: T,
     /// Lanes that probe from here although further than ε(t) ([`EARLY_PROBE`]).
     early: T::Mask,
 }
@@ -292,9 +290,6 @@ impl<T: Real> LaneState<T> {
         let active = self.active;
         self.steps = self.steps + T::select(active, one, zero);
         let mut ok = active;
-        // How fast the last step closed in (meaningful where `prev_step > 0`, after the overshoot
-        // test below, which clears `prev_step` where it undoes a step).
-        let mut rate = T::zero();
         if m.omega > 1.0 {
             let fail = active & (d.abs() + self.prev_d.abs()).lt(self.prev_step);
             // Back to the last point known safe; the next step evaluates there.
@@ -302,16 +297,15 @@ impl<T: Real> LaneState<T> {
             self.w = T::select(fail, one, self.w);
             self.prev_step = T::select(fail, zero, self.prev_step);
             ok = active & !fail;
-            if m.slopes {
-                // The step from here, sized by how fast the last one closed in (OMEGA_MARGIN);
-                // after an overshoot the one step from the safe point is not over-relaxed.
-                rate = self.closing_rate(d);
-                let w =
-                    (T::splat(2.0 * OMEGA_MARGIN) / (one + rate.max(zero).min(one))).max(one).min(T::splat(OMEGA_MAX));
-                self.w = T::select(ok & self.prev_step.gt(zero), w, self.w);
-            }
-        } else if m.slopes {
-            rate = self.closing_rate(d);
+        }
+        // How fast the last step closed in (meaningful where `prev_step > 0`: after the overshoot
+        // test, which clears `prev_step` where it undoes a step).
+        let rate = if m.slopes { self.closing_rate(d) } else { zero };
+        if m.omega > 1.0 && m.slopes {
+            // The step from here, sized by how fast the last one closed in (OMEGA_MARGIN); after
+            // an overshoot the one step from the safe point is not over-relaxed.
+            let w = (T::splat(2.0 * OMEGA_MARGIN) / (one + rate.max(zero).min(one))).max(one).min(T::splat(OMEGA_MAX));
+            self.w = T::select(ok & self.prev_step.gt(zero), w, self.w);
         }
         if m.step_cap == StepCap::Best {
             let err = d / self.t.max(T::splat(1e-30));
@@ -458,7 +452,7 @@ impl<T: Real> LaneState<T> {
         // one, and the step would not move the ray.
         let fine_step = d.max(eps * T::splat(FINE_STEP)).max(self.t * T::splat(2.0 * T::EPSILON));
         let ordinary = T::select(fine, fine_step, self.relaxed_step(d, m));
-        let probe_step = T::select(aim.aimed, aim.at, d + eps * self.reach);
+        let probe_step = aim.step;
         let step =
             T::select(into_gap | fine_from, to_gap, T::select(look_miss, back, T::select(probe, probe_step, ordinary)));
         // A fine march ends at its end (kept in `look_from`) or on a hit.
@@ -496,16 +490,16 @@ impl<T: Real> LaneState<T> {
     /// Without [`MarchParams::slopes`] no lane aims: probes reach `d` plus their reach.
     #[inline(always)]
     fn aim(&self, d: T, eps: T, rate: T, m: &MarchParams<T>) -> Aim<T> {
+        let reach = d + eps * self.reach;
         if !m.slopes {
-            let no = T::mask_splat(false);
-            return Aim { aimed: no, at: d, early: no };
+            return Aim { step: reach, early: T::mask_splat(false) };
         }
         let aimed = self.prev_step.gt(T::zero()) & rate.gt(T::splat(AIM_RATE));
         let to_surface = d / rate.max(T::splat(AIM_RATE)) + eps * T::splat(AIM_PAST);
         let longest = d + eps * T::splat(PROBE_MAX);
-        let at = to_surface.max(d + eps * self.reach).min(longest);
+        let step = T::select(aimed, to_surface.max(reach).min(longest), reach);
         let early = aimed & d.lt(eps * T::splat(EARLY_PROBE)) & to_surface.le(longest);
-        Aim { aimed, at, early }
+        Aim { step, early }
     }
 
     /// Retires the lanes of `capped` (still marching at the step cap) and returns the packet
