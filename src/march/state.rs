@@ -202,6 +202,27 @@ struct Aim<T: Real> {
     early: T::Mask,
 }
 
+/// How far a ray's distance fell over its last step, and that step ([`LaneState::closing`]):
+/// their ratio is the closing rate `c` (1 for a ray meeting a plane head on, 0 alongside it),
+/// kept as a fraction so that each rule that needs the rate divides once, independently of the
+/// others (the rate's own division, and one after it for ω and one for the aim, cost Part 6
+/// stalls on the divider every step).
+#[derive(Clone, Copy)]
+struct Closing<T: Real> {
+    fell: T,
+    step: T,
+}
+
+impl<T: Real> Closing<T> {
+    /// ω = [`OMEGA_MARGIN`]·2/(1 + c), `c` clamped to [0, 1], ω to [1, [`OMEGA_MAX`]].
+    #[inline(always)]
+    fn omega(self) -> T {
+        let (zero, one) = (T::zero(), T::one());
+        let w = T::splat(2.0 * OMEGA_MARGIN) * self.step / (self.step + self.fell.max(zero).min(self.step));
+        w.max(one).min(T::splat(OMEGA_MAX))
+    }
+}
+
 /// The over-relaxation of a ray's first step: with [`MarchParams::slopes`] none (1), since no
 /// slope is known yet to size it; a fixed ω = 1.2 from the cone's start overshot on 55 % of Part
 /// 6's hits, each an evaluation undone (2.5 % of its evaluations, 3.4 % of Part 1's).
@@ -298,14 +319,13 @@ impl<T: Real> LaneState<T> {
             self.prev_step = T::select(fail, zero, self.prev_step);
             ok = active & !fail;
         }
-        // How fast the last step closed in (meaningful where `prev_step > 0`: after the overshoot
+        // How far the last step closed in (meaningful where `prev_step > 0`: after the overshoot
         // test, which clears `prev_step` where it undoes a step).
-        let rate = if m.slopes { self.closing_rate(d) } else { zero };
+        let closing = if m.slopes { self.closing(d) } else { Closing { fell: zero, step: one } };
         if m.omega > 1.0 && m.slopes {
             // The step from here, sized by how fast the last one closed in (OMEGA_MARGIN); after
             // an overshoot the one step from the safe point is not over-relaxed.
-            let w = (T::splat(2.0 * OMEGA_MARGIN) / (one + rate.max(zero).min(one))).max(one).min(T::splat(OMEGA_MAX));
-            self.w = T::select(ok & self.prev_step.gt(zero), w, self.w);
+            self.w = T::select(ok & self.prev_step.gt(zero), closing.omega(), self.w);
         }
         if m.step_cap == StepCap::Best {
             let err = d / self.t.max(T::splat(1e-30));
@@ -325,9 +345,9 @@ impl<T: Real> LaneState<T> {
             // alone, with the probe and look masks known false (the selects fold away).
             if T::any(ok & (self.probing | self.looking | self.fine)) {
                 let ends = self.resolve_gap(d, ok, close, near, eps);
-                self.refined_step((d, rate), (ok, close), eps, ends, m)
+                self.refined_step((d, closing), (ok, close), eps, ends, m)
             } else {
-                self.refined_step((d, rate), (ok, close), eps, GapEnds::none(), m)
+                self.refined_step((d, closing), (ok, close), eps, GapEnds::none(), m)
             }
         } else {
             (ok & d.lt(eps), self.relaxed_step(d, m), T::mask_splat(false))
@@ -360,6 +380,29 @@ impl<T: Real> LaneState<T> {
         let span = self.t - self.probe_from;
         let before_open = (self.probe_d + d).lt(span);
         let gap = probed & !crossed & before_open;
+        // Most steps no lane stands at a look, and few leave a gap: what only those need is
+        // left out then (two divisions among it).
+        let no = T::mask_splat(false);
+        let (look_on, fine_from) =
+            if T::any(looked) { self.look_again(d, look_miss, before_open, near, eps) } else { (no, no) };
+        let fine = ok & self.fine;
+        self.looks_left = T::select(look_on | fine_from, self.looks_left - T::one(), self.looks_left);
+        let to_gap = if T::any(gap | look_on | fine_from) { self.dip(d, gap, fine_from) - self.t } else { zero };
+        GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap }
+    }
+
+    /// The looks of this step that look on (`look_miss` lanes within [`CONVERGED`] of a surface
+    /// with looks left) and those that start a fine march instead; updates the gap's ends.
+    /// `before_open`: whether the part of the gap before the look is still open.
+    #[inline(always)]
+    fn look_again(
+        &mut self,
+        d: T,
+        look_miss: T::Mask,
+        before_open: T::Mask,
+        near: T::Mask,
+        eps: T,
+    ) -> (T::Mask, T::Mask) {
         // A look that misses within ε/8 of a surface may have landed beside a dip: while the ray
         // has looks left, it looks on into one part of the gap, the other being given up: the
         // part whose far end reads the smaller distance (where the distance falls, towards the
@@ -386,8 +429,14 @@ impl<T: Real> LaneState<T> {
         let narrow = d_hi.lt(eps * T::splat(CONVERGED)) & falls;
         let fine_from = look_miss & !look_on & narrow & self.looks_left.ge(T::one());
         self.look_from = T::select(fine_from, hi + run, self.look_from);
-        let fine = ok & self.fine;
-        self.looks_left = T::select(look_on | fine_from, self.looks_left - T::one(), self.looks_left);
+        (look_on, fine_from)
+    }
+
+    /// Where the look into a gap goes (the `gap` lanes' own, the others' after looking on), or
+    /// for the lanes of `fine_from` where their fine march starts.
+    #[inline(always)]
+    fn dip(&self, d: T, gap: T::Mask, fine_from: T::Mask) -> T {
+        let zero = T::zero();
         // Where the (part of the) gap between the safe point and its far end is crossed if the
         // distance falls and rises there at one rate: a sheet the ray passes through reads
         // |distance| times the sine of its angle, loose bounds a factor less again, so the dip
@@ -401,18 +450,17 @@ impl<T: Real> LaneState<T> {
         let share = T::select(sum.gt(zero), d_lo / sum.max(T::splat(1e-30)), T::splat(0.5));
         let share = share.max(T::splat(0.25)).min(T::splat(0.75));
         let dip = (lo + (hi - lo) * share).max(lo + d_lo).min(hi - d_hi);
-        let dip = T::select(fine_from, lo + d_lo, dip);
-        GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap: dip - self.t }
+        T::select(fine_from, lo + d_lo, dip)
     }
 
     /// The rest of a refined step for the lanes of `ok`, after their probes and looks (`ends`),
-    /// the distance being `d` and the last step's closing rate `rate`: hits, the next probes, and
+    /// the distance being `d` and how far the last step closed in: hits, the next probes, and
     /// the step of every lane. Returns the hits, the steps, and the lanes whose step is a probe
     /// or a look (not an over-relaxed step).
     #[inline(always)]
     fn refined_step(
         &mut self,
-        (d, rate): (T, T),
+        (d, closing): (T, Closing<T>),
         (ok, close): (T::Mask, T::Mask),
         eps: T,
         ends: GapEnds<T>,
@@ -431,7 +479,7 @@ impl<T: Real> LaneState<T> {
         let started_inside = inside & self.steps.le(T::one());
         let (at, d_at) = (T::select(crossed, self.probe_from, self.t), T::select(crossed, self.probe_d, d));
         self.t = T::select(h, at + T::select(started_inside, T::zero(), d_at), self.t);
-        let aim = self.aim(d, eps, rate, m);
+        let aim = self.aim(d, eps, closing, m);
         let probe = plain & !inside & !fine & (d.lt(eps) | aim.early);
         let back = self.look_from - self.t;
         let into_gap = gap | look_on;
@@ -477,25 +525,28 @@ impl<T: Real> LaneState<T> {
         if m.omega > 1.0 { T::select((self.t + relaxed).ge(self.t1), d, relaxed) } else { relaxed }
     }
 
-    /// How fast the distance fell per unit of `t` over the step to this point (distance `d`):
-    /// 1 for a ray meeting a plane head on, 0 alongside it. Meaningful only where the step is
-    /// known (`prev_step > 0`: not after a probe, a look or an undone step).
+    /// How far the distance fell over the step to this point (distance `d`), and that step.
+    /// Meaningful only where the step is known (`prev_step > 0`: not after a probe, a look or an
+    /// undone step).
     #[inline(always)]
-    fn closing_rate(&self, d: T) -> T {
-        (self.prev_d - d) / self.prev_step.max(T::splat(1e-30))
+    fn closing(&self, d: T) -> Closing<T> {
+        Closing { fell: self.prev_d - d, step: self.prev_step.max(T::splat(1e-30)) }
     }
 
-    /// Where a probe from this point (distance `d`) would aim by the closing rate `rate` of the
-    /// last step ([`AIM_PAST`]), and whether the ray probes from here already ([`EARLY_PROBE`]).
-    /// Without [`MarchParams::slopes`] no lane aims: probes reach `d` plus their reach.
+    /// Where a probe from this point (distance `d`) would aim by how fast the last step closed in
+    /// ([`AIM_PAST`]), and whether the ray probes from here already ([`EARLY_PROBE`]). Without
+    /// [`MarchParams::slopes`] no lane aims: probes reach `d` plus their reach.
     #[inline(always)]
-    fn aim(&self, d: T, eps: T, rate: T, m: &MarchParams<T>) -> Aim<T> {
+    fn aim(&self, d: T, eps: T, closing: Closing<T>, m: &MarchParams<T>) -> Aim<T> {
         let reach = d + eps * self.reach;
         if !m.slopes {
             return Aim { step: reach, early: T::mask_splat(false) };
         }
-        let aimed = self.prev_step.gt(T::zero()) & rate.gt(T::splat(AIM_RATE));
-        let to_surface = d / rate.max(T::splat(AIM_RATE)) + eps * T::splat(AIM_PAST);
+        let Closing { fell, step: last } = closing;
+        // The rate c = fell/last above AIM_RATE; the surface d/c ahead.
+        let slowest = last * T::splat(AIM_RATE);
+        let aimed = self.prev_step.gt(T::zero()) & fell.gt(slowest);
+        let to_surface = d * last / fell.max(slowest) + eps * T::splat(AIM_PAST);
         let longest = d + eps * T::splat(PROBE_MAX);
         let step = T::select(aimed, to_surface.max(reach).min(longest), reach);
         let early = aimed & d.lt(eps * T::splat(EARLY_PROBE)) & to_surface.le(longest);

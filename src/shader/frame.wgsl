@@ -130,8 +130,8 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 }
                 if (SLOPES && ok && prev_step > 0.0) {
                     // The step from here, sized by how fast the last one closed in (OMEGA_MARGIN).
-                    let rate: f32 = clamp((prev_d - d) / prev_step, 0.0, 1.0);
-                    w = clamp(2.0 * OMEGA_MARGIN / (1.0 + rate), 1.0, OMEGA_MAX);
+                    let fell: f32 = clamp(prev_d - d, 0.0, prev_step);
+                    w = clamp(2.0 * OMEGA_MARGIN * prev_step / (prev_step + fell), 1.0, OMEGA_MAX);
                 }
             }
             if (CAP_BEST && ok) {
@@ -205,9 +205,11 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 }
                 // A probe aims past the surface the closing rate predicts, and may start from up
                 // to EARLY_PROBE ε where that lies within its longest reach (LaneState::aim).
-                let rate: f32 = (prev_d - d) / max(prev_step, 1e-30);
-                let aimed: bool = SLOPES && prev_step > 0.0 && rate > AIM_RATE;
-                let to_surface: f32 = d / max(rate, AIM_RATE) + eps * AIM_PAST;
+                // The closing rate (prev_d - d) / prev_step, kept as a fraction (Closing).
+                let last: f32 = max(prev_step, 1e-30);
+                let slowest: f32 = last * AIM_RATE;
+                let aimed: bool = SLOPES && prev_step > 0.0 && prev_d - d > slowest;
+                let to_surface: f32 = d * last / max(prev_d - d, slowest) + eps * AIM_PAST;
                 let longest: f32 = d + eps * PROBE_MAX;
                 let early: bool = aimed && d < eps * EARLY_PROBE && to_surface <= longest;
                 let probe: bool = plain && !inside && !marching_fine && (d < eps || early);
