@@ -54,6 +54,10 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
             if *rot == glam::DMat3::IDENTITY {
                 return Box::new(move |p| f(&(*p - off)));
             }
+            let f = match super::turns::turned(f, rot, *offset) {
+                Ok(turned) => return turned,
+                Err(f) => f,
+            };
             // local = rotᵀ·(p − offset): the rows of rotᵀ are the columns of rot.
             let rows = [rot.x_axis, rot.y_axis, rot.z_axis].map(|c| [T::splat(c.x), T::splat(c.y), T::splat(c.z)]);
             Box::new(move |p| f(&(*p - off).mat_mul(&rows)))
@@ -159,8 +163,6 @@ fn primitive<T: Real>(p: &Primitive) -> Eval<T> {
     }
 }
 
-/// `min` (union) or `max` (intersection) over the children; a const parameter rather than a
-/// function pointer, so the operation inlines.
 /// A sphere centred at `c` (camera-relative). When the sphere is large next to its distance from
 /// the camera (a planet under it), `|q − c| − r` would cancel two large numbers; the form
 /// `(|q|² − 2 q·c + (|c|² − r²)) / (|q − c| + r)` keeps the cancellation in f64, at compile time.
@@ -181,9 +183,20 @@ fn sphere_at<T: Real>(sphere: &Sdf, c: DVec3) -> Eval<T> {
     })
 }
 
+/// `min` (union) or `max` (intersection) over the children; a const parameter rather than a
+/// function pointer, so the operation inlines. A union's spheres of one radius are fused first.
 fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     let op = |a: T, b: T| if UNION { a.min(b) } else { a.max(b) };
-    let mut fs: Vec<Eval<T>> = children.iter().map(node::<T>).collect();
+    let mut fs: Vec<Eval<T>> = if UNION {
+        let (mut fused, rest) = super::balls::fuse_balls::<T>(children);
+        fused.extend(rest.into_iter().map(node::<T>));
+        fused
+    } else {
+        children.iter().map(node::<T>).collect()
+    };
+    if fs.len() == 1 {
+        return fs.pop().expect("one child");
+    }
     if fs.len() == 2 {
         let (b, a) = (fs.pop().expect("two children"), fs.pop().expect("two children"));
         return Box::new(move |p| op(a(p), b(p)));

@@ -2,8 +2,10 @@
 //! [`PacketSdf`] (eight points in `f32x8`) and [`RefSdf`] (f64, the reference), so the three
 //! cannot disagree about a formula. Constants are rounded to the lane type once, at build time.
 
+mod balls;
 mod distance;
 mod material;
+mod turns;
 mod union;
 mod variants;
 

@@ -87,6 +87,27 @@ pub fn catalogue() -> Vec<(&'static str, Sdf)> {
             parts.push(ellipsoid(dvec3(0.3, 0.6, 0.2)).unwrap().scale_xyz(dvec3(1.0, 0.5, 2.0)).unwrap());
             Sdf::union_all(&parts).unwrap()
         }),
+        ("ball_union", {
+            // Spheres of one radius are fused into one closure; the odd radius and the box are not.
+            let ball = |r: f64, c: DVec3| s(r).translate(c).unwrap();
+            let balls = [dvec3(0.9, 0.0, 0.0), dvec3(-0.9, 0.1, 0.0), dvec3(0.0, 0.0, 0.9), dvec3(0.2, -0.8, -0.3)];
+            let mut parts: Vec<Sdf> = balls.iter().map(|&c| ball(0.3, c)).collect();
+            parts.push(ball(0.5, dvec3(0.0, 0.9, 0.0)));
+            parts.push(s(0.3));
+            parts.push(box3(dvec3(0.2, 0.6, 0.2)).unwrap());
+            Sdf::union_all(&parts).unwrap()
+        }),
+        ("quarter_turns", {
+            // Rotations by quarter turns pick and negate coordinates instead of multiplying.
+            let bar = || cylinder(0.2, 0.9).unwrap().translate(dvec3(0.1, 0.2, -0.1)).unwrap();
+            let half_pi = std::f64::consts::FRAC_PI_2;
+            Sdf::union_all(&[
+                bar().rotate_x(half_pi).unwrap(),
+                bar().rotate_z(-half_pi).unwrap().rotate_y(half_pi).unwrap().translate(dvec3(0.3, 0.0, 0.2)).unwrap(),
+                bar().rotate(dvec3(1.0, 1.0, 0.0), std::f64::consts::PI).unwrap(),
+            ])
+            .unwrap()
+        }),
         ("large_sphere", s(100.0).translate(dvec3(0.0, -100.5, 0.3)).unwrap()),
         ("nested", {
             let nut =

@@ -1,0 +1,111 @@
+//! Unions of spheres of one radius, fused: `min |q − cᵢ| − r` is `√(min |q − cᵢ|²) − r`, one
+//! square root and one closure call for the whole group instead of one each. The square root is
+//! correctly rounded and monotonic and the subtraction of one `r` is monotonic, so the fused form
+//! gives the very bits the spheres one by one give; only the cost changes (six balls of the
+//! article's Part 6, 16 lanes: 35 ns an evaluation apart, 16 fused).
+
+use super::distance::Eval;
+use crate::lanes::{Real, V3};
+use crate::sdf::{Node, Primitive, Sdf};
+use glam::DVec3;
+
+/// The centre and radius of a sphere that compiles to the plain form `|q − c| − r`: a sphere
+/// primitive, moved (its rotation is moot) and given materials, but not one large next to its
+/// distance from the origin, which compiles to a cancellation-free form of its own.
+fn ball(s: &Sdf) -> Option<(DVec3, f64)> {
+    match s.node() {
+        Node::Material { child, .. } => ball(child),
+        Node::Primitive(Primitive::Sphere { r }) => Some((DVec3::ZERO, *r)),
+        Node::Rigid { child, offset, .. } => match child.node() {
+            Node::Primitive(Primitive::Sphere { r }) if *r < 0.5 * offset.length() => Some((*offset, *r)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// The union's children split into fused groups (two or more spheres of one radius, compiled)
+/// and the rest, in their order.
+pub(super) fn fuse_balls<T: Real>(children: &[Sdf]) -> (Vec<Eval<T>>, Vec<&Sdf>) {
+    let mut groups: Vec<(u64, Vec<DVec3>)> = Vec::new();
+    for (c, r) in children.iter().filter_map(ball) {
+        match groups.iter_mut().find(|(bits, _)| *bits == r.to_bits()) {
+            Some((_, centres)) => centres.push(c),
+            None => groups.push((r.to_bits(), vec![c])),
+        }
+    }
+    groups.retain(|(_, centres)| centres.len() >= 2);
+    let fused = |s: &Sdf| ball(s).is_some_and(|(_, r)| groups.iter().any(|(bits, _)| *bits == r.to_bits()));
+    let rest = children.iter().filter(|s| !fused(s)).collect();
+    let evals = groups.into_iter().map(|(bits, centres)| balls::<T>(f64::from_bits(bits), &centres)).collect();
+    (evals, rest)
+}
+
+/// The union of spheres of radius `r` at `centres`.
+fn balls<T: Real>(r: f64, centres: &[DVec3]) -> Eval<T> {
+    let centres: Vec<V3<T>> = centres.iter().map(|&c| V3::splat(c)).collect();
+    let r = T::splat(r);
+    Box::new(move |p| {
+        let mut nearest = T::splat(f64::INFINITY);
+        for c in &centres {
+            let q = *p - *c;
+            nearest = nearest.min(q.dot(q));
+        }
+        nearest.sqrt() - r
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::compile;
+    use crate::lanes::{Pair, f32x8};
+    use crate::sdf::{box3, sphere};
+
+    /// Equal spheres fused, the odd one and the box left alone.
+    fn scene() -> Vec<Sdf> {
+        let ball = |r: f64, c: [f64; 3]| sphere(r).and_then(|s| s.translate(DVec3::from(c))).expect("valid");
+        vec![
+            ball(0.3, [1.0, 0.0, 0.0]),
+            box3(DVec3::new(0.5, 0.2, 0.4)).expect("valid"),
+            ball(0.3, [-1.0, 0.2, 0.0]),
+            ball(0.45, [0.0, 1.2, 0.3]),
+            sphere(0.3).expect("valid"),
+            ball(0.3, [0.0, 0.0, -0.9]),
+        ]
+    }
+
+    #[test]
+    fn equal_spheres_are_grouped_the_rest_kept_in_order() {
+        let children = scene();
+        let (groups, rest) = fuse_balls::<f32>(&children);
+        assert_eq!(groups.len(), 1);
+        assert_eq!(rest.len(), 2);
+        assert!(std::ptr::eq(rest[0], &children[1]) && std::ptr::eq(rest[1], &children[3]));
+    }
+
+    /// The fused union gives the bits the spheres one by one give, in every lane type.
+    fn same_bits<T: Real>() {
+        let children = scene();
+        let union = compile::<T>(&Sdf::union_all(&children).expect("non-empty"));
+        let one_by_one: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();
+        for i in 0..2000 {
+            let a = i as f64 * 0.618;
+            let p = DVec3::new(2.0 * a.sin(), (i % 17) as f64 * 0.2 - 1.6, 1.5 * (1.7 * a).cos());
+            let v = V3::<T>::splat(p);
+            let want = one_by_one.iter().map(|f| f(&v)).reduce(|a, b| a.min(b)).expect("non-empty");
+            let got = union(&v);
+            for l in 0..T::LANES {
+                assert_eq!(got.lane(l).to_bits(), want.lane(l).to_bits(), "at {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn fused_spheres_give_the_same_bits() {
+        same_bits::<f32>();
+        same_bits::<f64>();
+        same_bits::<f32x8>();
+        same_bits::<Pair<f32x8>>();
+    }
+}
