@@ -1,5 +1,6 @@
 //! The distance closure builder.
 
+use super::rigid::rigid;
 use crate::lanes::{Real, V3};
 use crate::sdf::{
     Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, scaled_primitive, smooth_max,
@@ -48,20 +49,18 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
         Node::Rigid { child, offset, .. } if matches!(child.node(), Node::Primitive(Primitive::Sphere { .. })) => {
             sphere_at::<T>(child, *offset)
         }
-        Node::Rigid { child, rot, offset } => {
-            let f = node::<T>(child);
-            let off = V3::<T>::splat(*offset);
-            if *rot == glam::DMat3::IDENTITY {
-                return Box::new(move |p| f(&(*p - off)));
+        Node::Rigid { child, rot, offset } => match child.node() {
+            // A moved primitive is one closure: the motion inlined into the leaf's.
+            Node::Primitive(Primitive::Box { half }) => {
+                let h = V3::<T>::splat(*half);
+                rigid(move |q: &V3<T>| box_distance(*q, h), rot, *offset)
             }
-            let f = match super::turns::turned(f, rot, *offset) {
-                Ok(turned) => return turned,
-                Err(f) => f,
-            };
-            // local = rotᵀ·(p − offset): the rows of rotᵀ are the columns of rot.
-            let rows = [rot.x_axis, rot.y_axis, rot.z_axis].map(|c| [T::splat(c.x), T::splat(c.y), T::splat(c.z)]);
-            Box::new(move |p| f(&(*p - off).mat_mul(&rows)))
-        }
+            Node::Primitive(p) => {
+                let leaf = Leaf::<T>::new(p);
+                rigid(move |q: &V3<T>| leaf.eval(*q), rot, *offset)
+            }
+            _ => rigid(node::<T>(child), rot, *offset),
+        },
         Node::Scale { child, s } => {
             let f = node::<T>(child);
             let (s, inv) = (T::splat(*s), T::splat(1.0 / *s));

@@ -5,7 +5,7 @@
 mod balls;
 mod distance;
 mod material;
-mod turns;
+mod rigid;
 mod union;
 mod variants;
 

@@ -1,6 +1,8 @@
-//! Rigid motions whose rotation is a whole number of quarter turns (the article's cylinders
-//! turned by 90°, mirrored layouts): rotating is then picking and negating coordinates, not a
-//! 3×3 product. A rotated cylinder of Part 6 cost 20.7 ns an evaluation of 16 lanes, 12.4 unrotated.
+//! Rigid motions compiled into the closure of what they move: a moved primitive is one closure
+//! (the motion inlined into the leaf's, one call fewer an evaluation), and a rotation by whole
+//! quarter turns (the article's cylinders turned by 90°, mirrored layouts) picks and negates
+//! coordinates instead of a 3×3 product (a rotated cylinder of Part 6: 20.7 ns an evaluation of
+//! 16 lanes as two closures and a product, 12.4 unrotated).
 
 use super::distance::Eval;
 use crate::lanes::{Real, V3};
@@ -27,10 +29,21 @@ fn quarter_turns(rot: &DMat3) -> Option<([usize; 3], DVec3)> {
     (axis[0] != axis[1] && axis[1] != axis[2] && axis[0] != axis[2]).then_some((axis, sign))
 }
 
-/// `f` at `rotᵀ·(p − offset)` by picking and negating coordinates, if `rot` is quarter turns.
-pub(super) fn turned<T: Real>(f: Eval<T>, rot: &DMat3, offset: DVec3) -> Result<Eval<T>, Eval<T>> {
-    let Some((axis, sign)) = quarter_turns(rot) else { return Err(f) };
-    let (off, sign) = (V3::<T>::splat(offset), V3::<T>::splat(sign));
+/// `f` at `rotᵀ·(p − offset)`: the child of a rigid motion at the point it sees.
+pub(super) fn rigid<T: Real, F>(f: F, rot: &DMat3, offset: DVec3) -> Eval<T>
+where
+    F: Fn(&V3<T>) -> T + Send + Sync + 'static,
+{
+    let off = V3::<T>::splat(offset);
+    if *rot == DMat3::IDENTITY {
+        return Box::new(move |p| f(&(*p - off)));
+    }
+    let Some((axis, sign)) = quarter_turns(rot) else {
+        // The rows of rotᵀ are the columns of rot.
+        let rows = [rot.x_axis, rot.y_axis, rot.z_axis].map(|c| [T::splat(c.x), T::splat(c.y), T::splat(c.z)]);
+        return Box::new(move |p| f(&(*p - off).mat_mul(&rows)));
+    };
+    let sign = V3::<T>::splat(sign);
     macro_rules! pick {
         ($a:ident, $b:ident, $c:ident) => {
             Box::new(move |p: &V3<T>| {
@@ -39,14 +52,14 @@ pub(super) fn turned<T: Real>(f: Eval<T>, rot: &DMat3, offset: DVec3) -> Result<
             })
         };
     }
-    Ok(match axis {
+    match axis {
         [0, 1, 2] => pick!(x, y, z),
         [0, 2, 1] => pick!(x, z, y),
         [1, 0, 2] => pick!(y, x, z),
         [1, 2, 0] => pick!(y, z, x),
         [2, 0, 1] => pick!(z, x, y),
         _ => pick!(z, y, x),
-    })
+    }
 }
 
 #[cfg(test)]
