@@ -2,9 +2,8 @@
 //! square root and one closure call for the whole group instead of one each. The square root is
 //! correctly rounded and monotonic and the subtraction of one `r` is monotonic, so the fused form
 //! gives the very bits the spheres one by one give; only the cost changes (six balls of the
-//! article's Part 6, 16 lanes: 35 ns an evaluation apart, 16 fused).
+//! article's Part 6, 16 lanes: 35 ns an evaluation as six closures, 16 fused).
 
-use super::distance::Eval;
 use crate::lanes::{Real, V3};
 use crate::sdf::{Node, Primitive, Sdf};
 use glam::DVec3;
@@ -24,9 +23,9 @@ fn ball(s: &Sdf) -> Option<(DVec3, f64)> {
     }
 }
 
-/// The union's children split into fused groups (two or more spheres of one radius, compiled)
-/// and the rest, in their order.
-pub(super) fn fuse_balls<T: Real>(children: &[Sdf]) -> (Vec<Eval<T>>, Vec<&Sdf>) {
+/// The union's children split into fused groups (two or more spheres of one radius) and the
+/// rest, in their order.
+pub(super) fn fuse_balls<T: Real>(children: &[Sdf]) -> (Vec<Balls<T>>, Vec<&Sdf>) {
     let mut groups: Vec<(u64, Vec<DVec3>)> = Vec::new();
     for (c, r) in children.iter().filter_map(ball) {
         match groups.iter_mut().find(|(bits, _)| *bits == r.to_bits()) {
@@ -37,28 +36,39 @@ pub(super) fn fuse_balls<T: Real>(children: &[Sdf]) -> (Vec<Eval<T>>, Vec<&Sdf>)
     groups.retain(|(_, centres)| centres.len() >= 2);
     let fused = |s: &Sdf| ball(s).is_some_and(|(_, r)| groups.iter().any(|(bits, _)| *bits == r.to_bits()));
     let rest = children.iter().filter(|s| !fused(s)).collect();
-    let evals = groups.into_iter().map(|(bits, centres)| balls::<T>(f64::from_bits(bits), &centres)).collect();
-    (evals, rest)
+    let balls = groups
+        .into_iter()
+        .map(|(bits, centres)| Balls {
+            centres: centres.into_iter().map(V3::splat).collect(),
+            r: T::splat(f64::from_bits(bits)),
+        })
+        .collect();
+    (balls, rest)
 }
 
-/// The union of spheres of radius `r` at `centres`.
-fn balls<T: Real>(r: f64, centres: &[DVec3]) -> Eval<T> {
-    let centres: Vec<V3<T>> = centres.iter().map(|&c| V3::splat(c)).collect();
-    let r = T::splat(r);
-    Box::new(move |p| {
+/// Spheres of radius `r` at `centres`, evaluated in the union's closure.
+pub(super) struct Balls<T: Real> {
+    centres: Vec<V3<T>>,
+    r: T,
+}
+
+impl<T: Real> Balls<T> {
+    /// The distance to the nearest of the spheres at `p`.
+    #[inline(always)]
+    pub fn eval(&self, p: &V3<T>) -> T {
         let mut nearest = T::splat(f64::INFINITY);
-        for c in &centres {
+        for c in &self.centres {
             let q = *p - *c;
             nearest = nearest.min(q.dot(q));
         }
-        nearest.sqrt() - r
-    })
+        nearest.sqrt() - self.r
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::compile::compile;
+    use crate::compile::{Eval, compile};
     use crate::lanes::{Pair, f32x8};
     use crate::sdf::{box3, sphere};
 

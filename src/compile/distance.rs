@@ -1,5 +1,7 @@
 //! The distance closure builder.
 
+use super::balls::fuse_balls;
+use super::inline::{Child, inline_leaf};
 use super::rigid::rigid;
 use crate::lanes::{Real, V3};
 use crate::sdf::{
@@ -34,16 +36,16 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
         Node::Union(c) => super::union::union(c).unwrap_or_else(|| nary::<T, true>(c)),
         Node::Intersect(c) => nary::<T, false>(c),
         Node::Difference(a, b) => {
-            let (a, b) = (node::<T>(a), node::<T>(b));
-            Box::new(move |p| a(p).max(-b(p)))
+            let (a, b) = (Child::<T>::of(a), Child::<T>::of(b));
+            Box::new(move |p| a.eval(p).max(-b.eval(p)))
         }
         Node::Smooth { blend, a, b, k } => {
-            let (fa, fb) = (node::<T>(a), node::<T>(b));
+            let (fa, fb) = (Child::<T>::of(a), Child::<T>::of(b));
             let (k, inv_k) = (T::splat(*k), T::splat(1.0 / *k));
             match blend {
-                Blend::Union => Box::new(move |p| smooth_min(fa(p), fb(p), k, inv_k)),
-                Blend::Intersect => Box::new(move |p| smooth_max(fa(p), fb(p), k, inv_k)),
-                Blend::Difference => Box::new(move |p| smooth_max(fa(p), -fb(p), k, inv_k)),
+                Blend::Union => Box::new(move |p| smooth_min(fa.eval(p), fb.eval(p), k, inv_k)),
+                Blend::Intersect => Box::new(move |p| smooth_max(fa.eval(p), fb.eval(p), k, inv_k)),
+                Blend::Difference => Box::new(move |p| smooth_max(fa.eval(p), -fb.eval(p), k, inv_k)),
             }
         }
         Node::Rigid { child, offset, .. } if matches!(child.node(), Node::Primitive(Primitive::Sphere { .. })) => {
@@ -186,23 +188,33 @@ fn sphere_at<T: Real>(sphere: &Sdf, c: DVec3) -> Eval<T> {
 /// function pointer, so the operation inlines. A union's spheres of one radius are fused first.
 fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     let op = |a: T, b: T| if UNION { a.min(b) } else { a.max(b) };
-    let mut fs: Vec<Eval<T>> = if UNION {
-        let (mut fused, rest) = super::balls::fuse_balls::<T>(children);
-        fused.extend(rest.into_iter().map(node::<T>));
-        fused
-    } else {
-        children.iter().map(node::<T>).collect()
-    };
-    if fs.len() == 1 {
-        return fs.pop().expect("one child");
+    let (balls, rest) = if UNION { fuse_balls::<T>(children) } else { (Vec::new(), children.iter().collect()) };
+    // Primitive children are evaluated in this closure, the others through their own.
+    let (mut leaves, mut fs) = (Vec::new(), Vec::new());
+    for c in rest {
+        match inline_leaf::<T>(c) {
+            Some(leaf) => leaves.push(leaf),
+            None => fs.push(node::<T>(c)),
+        }
     }
-    if fs.len() == 2 {
-        let (b, a) = (fs.pop().expect("two children"), fs.pop().expect("two children"));
-        return Box::new(move |p| op(a(p), b(p)));
+    if balls.is_empty() && leaves.is_empty() && (1..=2).contains(&fs.len()) {
+        let (b, a) = (fs.pop().expect("a child"), fs.pop());
+        return match a {
+            Some(a) => Box::new(move |p| op(a(p), b(p))),
+            None => b,
+        };
     }
+    // ±∞ is what op leaves any distance as.
+    let start = T::splat(if UNION { f64::INFINITY } else { f64::NEG_INFINITY });
     Box::new(move |p| {
-        let mut d = fs[0](p);
-        for f in &fs[1..] {
+        let mut d = start;
+        for group in &balls {
+            d = op(d, group.eval(p));
+        }
+        for leaf in &leaves {
+            d = op(d, leaf.eval(p));
+        }
+        for f in &fs {
             d = op(d, f(p));
         }
         d

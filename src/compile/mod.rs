@@ -4,6 +4,7 @@
 
 mod balls;
 mod distance;
+mod inline;
 mod material;
 mod rigid;
 mod union;

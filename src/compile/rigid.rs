@@ -14,7 +14,7 @@ const SNAP: f64 = 1e-14;
 
 /// Where each local coordinate comes from: `local[i] = sign[i] · q[axis[i]]`, `q` the point
 /// less the offset, when every column of `rot` is a signed unit axis (and the three differ).
-fn quarter_turns(rot: &DMat3) -> Option<([usize; 3], DVec3)> {
+pub(super) fn quarter_turns(rot: &DMat3) -> Option<([usize; 3], DVec3)> {
     let mut axis = [0; 3];
     let mut sign = DVec3::ONE;
     // local = rotᵀ·q: local[i] is the i-th column of rot dotted with q.
