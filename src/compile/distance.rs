@@ -204,6 +204,17 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
             None => b,
         };
     }
+    if balls.len() + leaves.len() + fs.len() == 2 {
+        // Two children: no loop (a loop over closures kept the result in memory: Part 4's
+        // intersection of a box and a scaled sphere took 33 ns an evaluation so, 22 without).
+        let mut two = balls
+            .into_iter()
+            .map(Child::Balls)
+            .chain(leaves.into_iter().map(Child::Leaf))
+            .chain(fs.into_iter().map(Child::Closure));
+        let (a, b) = (two.next().expect("two children"), two.next().expect("two children"));
+        return Box::new(move |p| op(a.eval(p), b.eval(p)));
+    }
     // ±∞ is what op leaves any distance as.
     let start = T::splat(if UNION { f64::INFINITY } else { f64::NEG_INFINITY });
     Box::new(move |p| {

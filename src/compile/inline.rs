@@ -5,6 +5,7 @@
 //! memory, the distance returned through it): Part 6's tree, compiled, took 1.6× a hand-inlined
 //! version of it.
 
+use super::balls::Balls;
 use super::distance::{Eval, node};
 use super::rigid::quarter_turns;
 use crate::lanes::{Real, V3};
@@ -77,6 +78,7 @@ pub(super) fn inline_leaf<T: Real>(s: &Sdf) -> Option<InlineLeaf<T>> {
 /// A child of a node with two (a difference, a blend): inline where it is a leaf, its own
 /// closure otherwise.
 pub(super) enum Child<T: Real> {
+    Balls(Balls<T>),
     Leaf(InlineLeaf<T>),
     Closure(Eval<T>),
 }
@@ -94,6 +96,7 @@ impl<T: Real> Child<T> {
     #[inline(always)]
     pub fn eval(&self, p: &V3<T>) -> T {
         match self {
+            Child::Balls(balls) => balls.eval(p),
             Child::Leaf(leaf) => leaf.eval(p),
             Child::Closure(f) => f(p),
         }
