@@ -431,3 +431,17 @@ fn fuzz_finding_a_shell_thinner_than_an_aimed_probe_passes() {
         0x1f, 0x31, 0x03, 0xff, 0xff, 0xff, 0x0f, 0x00, 0x00, 0x00, 0x03,
     ]);
 }
+
+/// The random-scene fuzz target's eighteenth finding (session 19, ten minutes from an empty
+/// corpus), **open**: an ellipsoid of radii (0.05000145, 0.05, 0.05) minus a sphere of radius
+/// 0.05, seen from 0.9 away: two caps at most 1.45e-6 thick (at the poles, thinning to nothing
+/// at the equator), one of them seen face-on, 1.06 % of the pixels missed (the reference resolves
+/// them: only 13 pixels are finer than f32). Session 18's code fails the same way. The cap is
+/// far thinner than the hit threshold there and its distance, `max(e, −s)`, is nowhere deeper
+/// than about half its thickness, so (not yet traced) probes likely pass it and the looks into
+/// their gaps land beside it. Kept as a test to run with `--ignored` until the march resolves it.
+#[test]
+#[ignore = "fuzz finding 18, open: a cap 1.45e-6 thick seen face-on is missed on 1.06 % of the pixels"]
+fn fuzz_finding_a_cap_thinner_than_the_probes_is_missed() {
+    octomarch::fuzzing::differential::differential_property(&[0x06, 0x00, 0xfb, 0x01]);
+}
