@@ -5,8 +5,8 @@ use super::inline::{Child, inline_leaf};
 use super::rigid::rigid;
 use crate::lanes::{Real, V3};
 use crate::sdf::{
-    Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, scaled_primitive, smooth_max,
-    smooth_min, twist_correct, twist_point, warp_correct,
+    Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, prune_box, repeat_point, scaled_primitive,
+    smooth_max, smooth_min, twist_correct, twist_point, warp_correct,
 };
 use glam::DVec3;
 
@@ -236,9 +236,16 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
 /// every point of the child the nearest copy lies in the point's own cell or in the neighbouring
 /// cell on the near side, axis by axis. The minimum over those 2^k cells (k repeated axes) is the
 /// minimum over all copies: continuous, 1-Lipschitz, and exact where the child is.
+///
+/// A neighbouring copy is evaluated only where it could be nearer than the copies so far on some
+/// lane: outside its prune box the child is at least κ times the distance to the box (the union
+/// hierarchy's test), and where that is at least the minimum so far on every lane, the copy
+/// cannot lower it. Exact: the minimum is the one every copy gives.
 fn repeat<T: Real>(child: &Sdf, period: DVec3) -> Eval<T> {
     let f = node::<T>(child);
     let axes: Vec<(usize, T)> = (0..3).filter(|&a| period[a] > 0.0).map(|a| (a, T::splat(period[a]))).collect();
+    let prune = prune_box(child)
+        .map(|b| (V3::<T>::splat(b.aabb.center()), V3::<T>::splat(b.aabb.half_extents()), T::splat(b.kappa)));
     Box::new(move |p| {
         let q = repeat_point(*p, period);
         let mut d = f(&q);
@@ -248,6 +255,12 @@ fn repeat<T: Real>(child: &Sdf, period: DVec3) -> Eval<T> {
                 if combo & (1 << bit) != 0 {
                     let qa = q.get(a);
                     n = n.with(a, qa - per * qa.sign_nonzero());
+                }
+            }
+            if let Some((c, h, kappa)) = &prune {
+                let lb = *kappa * box_distance(n - *c, *h).max(T::zero());
+                if !T::any(lb.lt(d) | lb.le(T::zero())) {
+                    continue;
                 }
             }
             d = d.min(f(&n));
@@ -295,5 +308,52 @@ pub(crate) fn point_map<T: Real>(s: &Sdf) -> PointMap<T> {
             Box::new(move |p| bend_point(*p, k).0)
         }
         _ => Box::new(|p| *p),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lanes::{Pair, f32x8};
+    use crate::sdf::{box3, cylinder};
+
+    /// A repetition that skips the neighbouring copies its bound rules out gives the bits of the
+    /// minimum over every copy the child's own closure gives.
+    fn skipped_copies_change_nothing<T: Real>() {
+        let studs = cylinder(0.08, 0.03).and_then(|c| c.translate(DVec3::new(0.05, 0.0, -0.03)));
+        let bar = box3(DVec3::new(0.1, 0.3, 0.2)).and_then(|b| b.rotate_z(0.3));
+        for (child, period) in [(studs, DVec3::new(0.5, 0.0, 0.5)), (bar, DVec3::new(0.9, 1.0, 0.5))] {
+            let child = child.expect("valid");
+            let repeated = repeat::<T>(&child, period);
+            let own = node::<T>(&child);
+            let axes: Vec<usize> = (0..3).filter(|&a| period[a] > 0.0).collect();
+            for i in 0..3000 {
+                let a = i as f64 * 0.618;
+                let p = DVec3::new(3.0 * a.sin(), (i % 23) as f64 * 0.05 - 0.3, 2.5 * (1.3 * a).cos());
+                let q = repeat_point(V3::<T>::splat(p), period);
+                let mut want = own(&q);
+                for combo in 1..(1usize << axes.len()) {
+                    let mut n = q;
+                    for (bit, &a) in axes.iter().enumerate() {
+                        if combo & (1 << bit) != 0 {
+                            n = n.with(a, q.get(a) - T::splat(period[a]) * q.get(a).sign_nonzero());
+                        }
+                    }
+                    want = want.min(own(&n));
+                }
+                let got = repeated(&V3::<T>::splat(p));
+                for l in 0..T::LANES {
+                    assert_eq!(got.lane(l).to_bits(), want.lane(l).to_bits(), "at {p}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn repetition_skips_only_copies_that_cannot_be_nearer() {
+        skipped_copies_change_nothing::<f32>();
+        skipped_copies_change_nothing::<f64>();
+        skipped_copies_change_nothing::<f32x8>();
+        skipped_copies_change_nothing::<Pair<f32x8>>();
     }
 }
