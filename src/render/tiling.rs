@@ -20,12 +20,13 @@ const _: () = assert!(TILE_W * TILE_H <= BATCH);
 /// Most cones a tile marches: two rows of sixteen 4×4 cells.
 pub(crate) const MAX_CONES: usize = 4 * TILE_BLOCKS;
 
-/// The pixels one cone covers for lane type `T`: a 4×4 cell where a packet has 32 lanes (a tile's
-/// 32 cones then fill one packet evaluation, and each is narrow, so it stops close to the
-/// surfaces; an 8×4 packet spans two cells), a whole 8×8 block otherwise.
+/// The pixels one cone covers for lane type `T`: a 4×4 cell where a packet has 16 lanes or more
+/// (a 4×4 packet then has a cone of its own, an 8×4 one spans two; a narrow cone stops closer to
+/// the surfaces: Part 6 at 1080p marched 9 % less time than from 8×8 cones, for twice the cones'
+/// time, 2 % faster in all), a whole 8×8 block otherwise.
 #[inline]
 pub(crate) fn cone_cell<T: crate::lanes::Real>() -> (usize, usize) {
-    if T::LANES >= 32 { (BLOCK / 2, BLOCK / 2) } else { (BLOCK, BLOCK) }
+    if T::LANES >= 16 { (BLOCK / 2, BLOCK / 2) } else { (BLOCK, BLOCK) }
 }
 
 /// Index of the cone cell (`cell` pixels) holding pixel `(dx, dy)` of a tile (offsets from its
