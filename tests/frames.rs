@@ -109,9 +109,10 @@ fn ray_stream_matches_packet_marching() {
         assert!(mismatch <= 0.0005 && db >= 45.0, "{name}: {:.3} % mismatch, {db:.1} dB", mismatch * 100.0);
         // A stream waits for a few idle lanes before refilling them (`MarchParams::refill_wait`,
         // four for trees this small): on a frame of a few short rays (stress/tiny_far_sphere) that
-        // filled 3 % more slots than packets, everywhere else 3-49 % fewer.
+        // filled 7 % more slots than packets (3 % while culling kept more rays live), everywhere
+        // else 3-49 % fewer.
         let slots = streamed.stats.lane_slots as f64 / packets.stats.lane_slots as f64;
-        assert!(slots <= 1.05, "{name}: the stream fills {slots:.3} times the lanes packets fill");
+        assert!(slots <= 1.1, "{name}: the stream fills {slots:.3} times the lanes packets fill");
     }
 }
 

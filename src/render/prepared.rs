@@ -5,7 +5,7 @@ use super::cull::FramePlanes;
 use super::{Frame, Outputs, RenderOptions, Stats, View};
 use crate::compile::{Eval, MaterialEval, MaterialTable, Variants, compile, compile_materials};
 use crate::lanes::Real;
-use crate::march::{MarchParams, StepCap};
+use crate::march::{CAP_HIT_FACTOR, MarchParams, StepCap};
 use crate::scene::Scene;
 use crate::sdf::{Aabb, Sdf, relocate, simplify};
 use crate::shade::Lighting;
@@ -209,14 +209,19 @@ impl<T: Real> Prepared<T> {
     }
 
     /// How far outside a surface the march may stop or look (hit threshold at `max_dist`, the
-    /// normal's offsets, the step cap's pixel footprint, f32 rounding of ray points), rounded up
-    /// to a power of two so that nearby frame sizes share pruned variants.
+    /// normal's offsets, the step cap's candidates, f32 rounding of ray points), rounded up
+    /// to a power of two so that nearby frame sizes share pruned variants. (The cap's term was a
+    /// pixel's footprint at `max_dist`, left from when a candidate was a hit within it: 32 times
+    /// the slack on Part 6 at 1080p, which kept blocks and children live that cannot matter,
+    /// 7 % of its frame.)
     fn slack(&self, pixel_angle: f64) -> f64 {
         let m = &self.scene.march;
         let (abs, rel) = m.epsilon_terms(pixel_angle);
         let far = m.max_dist;
         let eps = (abs + rel * far).max(8.0 * f32::EPSILON as f64 * far);
-        let cap = if m.step_cap == StepCap::Best { pixel_angle * far } else { 0.0 };
+        // A best candidate at the cap is a hit within CAP_HIT_FACTOR thresholds of a surface;
+        // a grazing ray closed on one is bisected onto it.
+        let cap = if m.step_cap == StepCap::Best { CAP_HIT_FACTOR * eps } else { 0.0 };
         let raw = eps + 2.0 * self.scene.normals.epsilon + cap + 1e-5 * far + 1e-6;
         2f64.powi(raw.log2().ceil() as i32)
     }
