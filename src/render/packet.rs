@@ -108,7 +108,7 @@ pub(crate) fn shade_packet<T: Real>(
         }
         shown = match view {
             View::Color => {
-                let c = V3::select(hit, shade(ctx, pos, nrm, hit, stats), shown);
+                let c = V3::select(hit, shade(ctx, (pos, dir), nrm, hit, stats), shown);
                 match p.lighting.fog {
                     Some(fog) => fog.apply(c, t, hit),
                     None => c,
@@ -208,7 +208,13 @@ fn tree_eval<'a, T: Real>(tree: &'a TileTree<T>, full: &'a Eval<T>) -> Option<&'
 
 /// Shades the hit lanes of a packet: material lookup, occlusion, each light's shadow once (for
 /// the lanes it lights), then each material present in the packet.
-fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, stats: &mut Stats) -> V3<T> {
+fn shade<T: Real>(
+    ctx: &PacketCtx<'_, T>,
+    (pos, dir): (V3<T>, V3<T>),
+    n: V3<T>,
+    hit: T::Mask,
+    stats: &mut Stats,
+) -> V3<T> {
     let p = ctx.p;
     let lighting = &p.lighting;
     let lanes = T::LANES as u64;
@@ -248,7 +254,7 @@ fn shade<T: Real>(ctx: &PacketCtx<'_, T>, pos: V3<T>, n: V3<T>, hit: T::Mask, st
             None => continue,
         };
         if T::any(mask) {
-            let c = shade_material(m, lighting, pos, n, ctx.origin, occlusion, &mut shadow);
+            let c = shade_material(m, lighting, pos, n, -dir, occlusion, &mut shadow);
             colour = V3::select(mask, c, colour);
         }
     }

@@ -28,15 +28,16 @@ pub struct Lighting {
     pub fog: Option<super::Fog>,
 }
 
-/// Colour of `material` at hit points `p` with normals `n`, seen from `eye`. `shadow(i)` gives the
-/// light-`i` visibility per lane and `occlusion` scales the ambient term.
+/// Colour of `material` at hit points `p` with unit normals `n` (or zero), seen along unit
+/// directions `view` (from the points towards the eye: the rays' directions reversed).
+/// `shadow(i)` gives the light-`i` visibility per lane and `occlusion` scales the ambient term.
 #[inline]
 pub fn shade_material<T: Real>(
     material: &Material,
     lighting: &Lighting,
     p: V3<T>,
     n: V3<T>,
-    eye: V3<T>,
+    view: V3<T>,
     occlusion: T,
     mut shadow: impl FnMut(usize, &V3<T>) -> T,
 ) -> V3<T> {
@@ -51,7 +52,6 @@ pub fn shade_material<T: Real>(
     };
     let zero = T::zero();
     let mut colour = V3::<T>::splat(lighting.ambient).mul_elem(ka) * occlusion;
-    let v = (eye - p).normalize_or_zero();
     // Integer shininess (the usual case) by multiplication; any other through ln and exp.
     let int_alpha = (alpha.fract() == 0.0 && (1.0..=1024.0).contains(&alpha)).then_some(alpha as u32);
     let pow = |x: T| match int_alpha {
@@ -60,10 +60,12 @@ pub fn shade_material<T: Real>(
     };
     for (i, light) in lighting.lights.iter().enumerate() {
         let l = (V3::<T>::splat(light.pos) - p).normalize_or_zero();
-        // R = reflect(−L, N) = −L + 2(N·L)N.
+        // R = reflect(−L, N) = −L + 2(N·L)N: unit already (a reflection of a unit vector, or −L
+        // where N is zero), so the article's normalize(R) is left out, as is normalize(eye − p):
+        // the hit lies on the ray, so that is the ray's direction reversed.
         let dot_ln = l.dot(n);
-        let r = (n * (T::splat(2.0) * dot_ln) - l).normalize_or_zero();
-        let dot_rv = r.dot(v);
+        let r = n * (T::splat(2.0) * dot_ln) - l;
+        let dot_rv = r.dot(view);
         let lit = dot_ln.ge(zero);
         let spec = T::select(lit & dot_rv.ge(zero), pow(dot_rv), zero);
         let diff = T::select(lit, dot_ln, zero);
