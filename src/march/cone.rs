@@ -30,28 +30,71 @@ pub fn cone_starts<T: Real>(
     starts: &mut [f64],
 ) -> u32 {
     let mut evals = 0;
-    for (chunk, starts) in cones.chunks(T::LANES).zip(starts.chunks_mut(T::LANES)) {
-        let lane = |i: usize| &chunk[i.min(chunk.len() - 1)];
-        let o = V3::<T>::splat(origin);
-        let dir = V3::<T>::from_lanes(|i| lane(i).axis);
-        let k = T::from_lanes(|i| lane(i).spread);
-        let (mut s, end) = (T::splat(min_dist), T::splat(max_dist));
-        let mut active = T::mask_splat(true);
+    // Two packets of cones at a time, step by step: their evaluations are independent chains,
+    // which the core overlaps (one packet's steps wait on each other).
+    let mut chunks = cones.chunks(T::LANES).zip(starts.chunks_mut(T::LANES));
+    while let Some((a, starts_a)) = chunks.next() {
+        let mut a = ConePacket::<T>::new(a, min_dist);
+        let mut b = chunks.next().map(|(b, starts_b)| (ConePacket::<T>::new(b, min_dist), starts_b));
+        let (o, end) = (V3::<T>::splat(origin), T::splat(max_dist));
         for _ in 0..48 {
-            let d = f(&(o + dir * s));
-            evals += 1;
-            let advance = d - k * s;
-            // Stop once the cone's own width eats most of the step: the rays take over there.
-            active = active & advance.gt(d * T::splat(0.25));
-            s = T::select(active, s + advance, s);
-            active = active & s.lt(end);
-            if !T::any(active) {
+            let live_b = match &mut b {
+                Some((b, _)) if T::any(b.active) => {
+                    let d = f(&(o + b.dir * b.s));
+                    evals += 1;
+                    b.advance(d, end)
+                }
+                _ => false,
+            };
+            let live_a = T::any(a.active) && {
+                let d = f(&(o + a.dir * a.s));
+                evals += 1;
+                a.advance(d, end)
+            };
+            if !live_a && !live_b {
                 break;
             }
         }
-        for (i, start) in starts.iter_mut().enumerate() {
-            *start = s.lane(i).min(max_dist);
+        a.write(starts_a, max_dist);
+        if let Some((b, starts_b)) = b {
+            b.write(starts_b, max_dist);
         }
     }
     evals
+}
+
+/// One packet of cones being marched.
+struct ConePacket<T: Real> {
+    dir: V3<T>,
+    /// Each cone's spread.
+    k: T,
+    s: T,
+    active: T::Mask,
+}
+
+impl<T: Real> ConePacket<T> {
+    fn new(chunk: &[Cone], min_dist: f64) -> Self {
+        let lane = |i: usize| &chunk[i.min(chunk.len() - 1)];
+        ConePacket {
+            dir: V3::<T>::from_lanes(|i| lane(i).axis),
+            k: T::from_lanes(|i| lane(i).spread),
+            s: T::splat(min_dist),
+            active: T::mask_splat(true),
+        }
+    }
+    /// One step with distance `d`; whether a cone still marches.
+    #[inline(always)]
+    fn advance(&mut self, d: T, end: T) -> bool {
+        let advance = d - self.k * self.s;
+        // Stop once the cone's own width eats most of the step: the rays take over there.
+        self.active = self.active & advance.gt(d * T::splat(0.25));
+        self.s = T::select(self.active, self.s + advance, self.s);
+        self.active = self.active & self.s.lt(end);
+        T::any(self.active)
+    }
+    fn write(&self, starts: &mut [f64], max_dist: f64) {
+        for (i, start) in starts.iter_mut().enumerate() {
+            *start = self.s.lane(i).min(max_dist);
+        }
+    }
 }
