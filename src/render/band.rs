@@ -332,16 +332,15 @@ fn cull_tile<T: Real>(
     by: usize,
 ) -> (u32, TileTree<T>) {
     let Some((planes, variants)) = cull else { return ((1 << blocks) - 1, TileTree::Full) };
-    let frustum = |b0: usize, b1: usize| planes.frustum((b0, b1), (by, by + 1));
-    let whole = frustum(bx0, bx0 + blocks);
-    if !variants.visible(&whole) {
+    // A block's frustum is the tile's but for its two column planes, and planes are tested one
+    // at a time: a block whose column, or a tile whose row, cannot see the scene is dead, and
+    // so is a tile whose frustum (all its planes together) cannot.
+    let live = (0..blocks).filter(|&k| planes.column_sees(bx0 + k)).fold(0, |a, k| a | 1 << k);
+    if live == 0 || !planes.row_sees(by) {
         return (0, TileTree::Empty);
     }
-    // A block's frustum is the tile's but for its two column planes, and planes are tested one
-    // at a time: the tile's others already passed.
-    let live =
-        (0..blocks).filter(|&k| variants.visible(&planes.columns(bx0 + k, bx0 + k + 1))).fold(0, |a, k| a | 1 << k);
-    if live == 0 {
+    let whole = planes.frustum((bx0, bx0 + blocks), (by, by + 1));
+    if !variants.visible(&whole) {
         return (0, TileTree::Empty);
     }
     let ball = clip.and_then(|b| Ball::around(&whole.clip(b))).map(|b| Ball { radius: b.radius + planes.slack(), ..b });

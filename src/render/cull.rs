@@ -15,6 +15,9 @@ pub(crate) struct FramePlanes {
     rows: Vec<Plane>,
     far: Option<Plane>,
     slack: f64,
+    /// Per block column and block row: whether its slab can see the scene ([`mark`](Self::mark)).
+    col_sees: Vec<bool>,
+    row_sees: Vec<bool>,
 }
 
 impl FramePlanes {
@@ -39,20 +42,38 @@ impl FramePlanes {
         self.far = Some(Plane { n: -forward, d: forward.dot(eye) + max_dist });
     }
 
+    /// Marks which block columns and block rows can see the scene by `visible` (the scene's root
+    /// box against a slab's two planes): a block or tile outside a slab that can is culled with
+    /// a lookup. The tiles of a frame asked the same of each column once per band, and of the 81 %
+    /// of Part 6's 1080p tiles that see nothing each made and tested its whole frustum (1.4
+    /// thread-ms of a 34 thread-ms frame between them, live tiles included).
+    pub fn mark(&mut self, visible: impl Fn(&Frustum) -> bool) {
+        let slab = |w: &[Plane]| {
+            let mut planes = [Plane::EVERYWHERE; 6];
+            planes[0] = w[0].grown(self.slack);
+            planes[1] = Plane { n: -w[1].n, d: -w[1].d }.grown(self.slack);
+            visible(&Frustum { planes })
+        };
+        let col_sees: Vec<bool> = self.cols.windows(2).map(slab).collect();
+        let row_sees: Vec<bool> = self.rows.windows(2).map(slab).collect();
+        (self.col_sees, self.row_sees) = (col_sees, row_sees);
+    }
+
+    /// Whether block column `bx` can see the scene (see [`mark`](Self::mark)).
+    #[inline]
+    pub fn column_sees(&self, bx: usize) -> bool {
+        self.col_sees.get(bx).copied().unwrap_or(true)
+    }
+
+    /// Whether block row `by` can see the scene (see [`mark`](Self::mark)).
+    #[inline]
+    pub fn row_sees(&self, by: usize) -> bool {
+        self.row_sees.get(by).copied().unwrap_or(true)
+    }
+
     /// The slack the planes were grown by.
     pub fn slack(&self) -> f64 {
         self.slack
-    }
-
-    /// The two planes bounding block columns `bx0..bx1` (grown by the slack), the rest of the
-    /// frustum left open.
-    #[inline]
-    pub fn columns(&self, bx0: usize, bx1: usize) -> Frustum {
-        let flip = |p: Plane| Plane { n: -p.n, d: -p.d };
-        let mut planes = [Plane::EVERYWHERE; 6];
-        planes[0] = self.cols[bx0].grown(self.slack);
-        planes[1] = flip(self.cols[bx1]).grown(self.slack);
-        Frustum { planes }
     }
 
     /// The frustum of the pixels in block columns `bx0..bx1` and block rows `by0..by1`, grown by

@@ -288,6 +288,9 @@ impl<T: Real> Prepared<T> {
             }
             let eye = rays.eye - self.origin;
             planes.refill(&rays, eye, (w, h), self.scene.march.max_dist, slack);
+            if let Some(v) = variants.as_ref() {
+                planes.mark(|f| v.visible(f));
+            }
         }
         let ctx = BandCtx {
             p: self,
