@@ -42,6 +42,7 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
     let mut next = 0;
     let mut s = LaneState::new(T::zero(), T::zero(), T::mask_splat(false), m);
     let mut dir = V3::<T>::splat(DVec3::ZERO);
+    let mut iterations = 0u32;
     loop {
         let idle = T::LANE_BITS & !T::bitmask(s.active);
         // Refilled together once enough lanes idle (MarchParams::refill_wait), or stored at once
@@ -76,10 +77,17 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
         }
         s.step(f(&(*origin + dir * s.t)), m);
         stats.evals += 1;
-        stats.evals += s.check_grazing(f, (origin, &dir), m);
-        let capped = s.active & s.steps.ge(max_steps);
-        if T::any(capped) {
-            stats.evals += s.retire_capped(f, (origin, &dir), capped, m);
+        // No lane has taken more steps than the loop has (one a step at most): until the loop
+        // has taken as many as a grazing check's period or the cap, no lane needs the tests.
+        iterations += 1;
+        if m.grazing_check > 0 && iterations.saturating_add(m.steps_before) >= m.grazing_check {
+            stats.evals += s.check_grazing(f, (origin, &dir), m);
+        }
+        if iterations >= m.max_steps {
+            let capped = s.active & s.steps.ge(max_steps);
+            if T::any(capped) {
+                stats.evals += s.retire_capped(f, (origin, &dir), capped, m);
+            }
         }
     }
     stats
