@@ -68,8 +68,8 @@ impl<T: Real> Balls<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
     use crate::compile::{Eval, compile};
-    use crate::lanes::{Pair, f32x8};
     use crate::sdf::{box3, sphere};
 
     /// Equal spheres fused, the odd one and the box left alone.
@@ -104,18 +104,12 @@ mod tests {
             let p = DVec3::new(2.0 * a.sin(), (i % 17) as f64 * 0.2 - 1.6, 1.5 * (1.7 * a).cos());
             let v = V3::<T>::splat(p);
             let want = one_by_one.iter().map(|f| f(&v)).reduce(|a, b| a.min(b)).expect("non-empty");
-            let got = union(&v);
-            for l in 0..T::LANES {
-                assert_eq!(got.lane(l).to_bits(), want.lane(l).to_bits(), "at {p}");
-            }
+            assert_same_bits(union(&v), want, "fused union", p);
         }
     }
 
     #[test]
     fn fused_spheres_give_the_same_bits() {
-        same_bits::<f32>();
-        same_bits::<f64>();
-        same_bits::<f32x8>();
-        same_bits::<Pair<f32x8>>();
+        for_every_lane_type!(same_bits);
     }
 }

@@ -197,23 +197,24 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
             None => fs.push(node::<T>(c)),
         }
     }
-    if balls.is_empty() && leaves.is_empty() && (1..=2).contains(&fs.len()) {
-        let (b, a) = (fs.pop().expect("a child"), fs.pop());
-        return match a {
-            Some(a) => Box::new(move |p| op(a(p), b(p))),
-            None => b,
-        };
-    }
-    if balls.len() + leaves.len() + fs.len() == 2 {
-        // Two children: no loop (a loop over closures kept the result in memory: Part 4's
+    match (balls.len() + leaves.len(), fs.len()) {
+        // One child that is a closure: the node is that closure (op with ±∞ leaves it as is).
+        (0, 1) => return fs.pop().expect("one child"),
+        // One or two children: no loop (a loop over closures kept the result in memory: Part 4's
         // intersection of a box and a scaled sphere took 33 ns an evaluation so, 22 without).
-        let mut two = balls
-            .into_iter()
-            .map(Child::Balls)
-            .chain(leaves.into_iter().map(Child::Leaf))
-            .chain(fs.into_iter().map(Child::Closure));
-        let (a, b) = (two.next().expect("two children"), two.next().expect("two children"));
-        return Box::new(move |p| op(a.eval(p), b.eval(p)));
+        (inline, closures) if (1..=2).contains(&(inline + closures)) => {
+            let mut kids = balls
+                .into_iter()
+                .map(Child::Balls)
+                .chain(leaves.into_iter().map(Child::Leaf))
+                .chain(fs.into_iter().map(Child::Closure));
+            let a = kids.next().expect("a child");
+            return match kids.next() {
+                Some(b) => Box::new(move |p| op(a.eval(p), b.eval(p))),
+                None => Box::new(move |p| a.eval(p)),
+            };
+        }
+        _ => {}
     }
     // ±∞ is what op leaves any distance as.
     let start = T::splat(if UNION { f64::INFINITY } else { f64::NEG_INFINITY });
@@ -314,7 +315,7 @@ pub(crate) fn point_map<T: Real>(s: &Sdf) -> PointMap<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lanes::{Pair, f32x8};
+    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
     use crate::sdf::{box3, cylinder};
 
     /// A repetition that skips the neighbouring copies its bound rules out gives the bits of the
@@ -341,19 +342,13 @@ mod tests {
                     }
                     want = want.min(own(&n));
                 }
-                let got = repeated(&V3::<T>::splat(p));
-                for l in 0..T::LANES {
-                    assert_eq!(got.lane(l).to_bits(), want.lane(l).to_bits(), "at {p}");
-                }
+                assert_same_bits(repeated(&V3::<T>::splat(p)), want, "repetition", p);
             }
         }
     }
 
     #[test]
     fn repetition_skips_only_copies_that_cannot_be_nearer() {
-        skipped_copies_change_nothing::<f32>();
-        skipped_copies_change_nothing::<f64>();
-        skipped_copies_change_nothing::<f32x8>();
-        skipped_copies_change_nothing::<Pair<f32x8>>();
+        for_every_lane_type!(skipped_copies_change_nothing);
     }
 }

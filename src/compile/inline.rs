@@ -75,8 +75,8 @@ pub(super) fn inline_leaf<T: Real>(s: &Sdf) -> Option<InlineLeaf<T>> {
     }
 }
 
-/// A child of a node with two (a difference, a blend): inline where it is a leaf, its own
-/// closure otherwise.
+/// A child of a node with one or two (a difference, a blend, a union or intersection of two):
+/// inline where it is a leaf or a fused group of spheres, its own closure otherwise.
 pub(super) enum Child<T: Real> {
     Balls(Balls<T>),
     Leaf(InlineLeaf<T>),
@@ -107,7 +107,7 @@ impl<T: Real> Child<T> {
 mod tests {
     use super::*;
     use crate::compile::compile;
-    use crate::lanes::{Pair, f32x8};
+    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
     use crate::sdf::{box3, cylinder, octahedron, plane, simplify, smooth_min, sphere, torus};
     use glam::DVec3;
     use std::f64::consts::FRAC_PI_2;
@@ -155,20 +155,15 @@ mod tests {
             let (u, x, d, b) = (union(&v), inter(&v), diff(&v), blend(&v));
             let (k, inv_k) = (T::splat(0.2), T::splat(1.0 / 0.2));
             let (d_own, b_own) = (each[0].max(-each[1]), smooth_min(each[2], each[4], k, inv_k));
-            for l in 0..T::LANES {
-                assert_eq!(u.lane(l).to_bits(), min.lane(l).to_bits(), "union at {p}");
-                assert_eq!(x.lane(l).to_bits(), max.lane(l).to_bits(), "intersection at {p}");
-                assert_eq!(d.lane(l).to_bits(), d_own.lane(l).to_bits(), "difference at {p}");
-                assert_eq!(b.lane(l).to_bits(), b_own.lane(l).to_bits(), "blend at {p}");
-            }
+            assert_same_bits(u, min, "union", p);
+            assert_same_bits(x, max, "intersection", p);
+            assert_same_bits(d, d_own, "difference", p);
+            assert_same_bits(b, b_own, "blend", p);
         }
     }
 
     #[test]
     fn inline_leaves_give_the_same_bits() {
-        same_bits::<f32>();
-        same_bits::<f64>();
-        same_bits::<f32x8>();
-        same_bits::<Pair<f32x8>>();
+        for_every_lane_type!(same_bits);
     }
 }

@@ -7,6 +7,8 @@ mod distance;
 mod inline;
 mod material;
 mod rigid;
+#[cfg(test)]
+mod same_bits;
 mod union;
 mod variants;
 
