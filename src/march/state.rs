@@ -341,10 +341,16 @@ impl<T: Real> LaneState<T> {
             // on and crosses.
             let near = d.lt(eps * T::splat(CONVERGED));
             let close = ok & d.lt(zero);
-            // Most steps no lane stands at a probe or a look: those take the ordinary rules
-            // alone, with the probe and look masks known false (the selects fold away).
-            if T::any(ok & (self.probing | self.looking | self.fine)) {
-                let ends = self.resolve_gap(d, ok, close, near, eps);
+            // Many steps no lane stands at a probe or a look: those take the ordinary rules
+            // alone, with the probe and look masks known false (the selects fold away). Of the
+            // rest, most have probes but no look and no fine march (Part 6 at 1080p: 53 % of its
+            // packet steps have a lane at a probe, look or fine march; most of those only probes):
+            // those take the probes' rules with the look's masks known false.
+            if T::any(ok & (self.looking | self.fine)) {
+                let ends = self.resolve_gap::<true>(d, ok, close, near, eps);
+                self.refined_step((d, closing), (ok, close), eps, ends, m)
+            } else if T::any(ok & self.probing) {
+                let ends = self.resolve_gap::<false>(d, ok, close, near, eps);
                 self.refined_step((d, closing), (ok, close), eps, ends, m)
             } else {
                 self.refined_step((d, closing), (ok, close), eps, GapEnds::none(), m)
@@ -364,11 +370,20 @@ impl<T: Real> LaneState<T> {
 
     /// The probes and looks of this step (lanes of `ok` standing at one): which found the
     /// surface, which leave a gap to look into and where, which look on. Updates the probe's and
-    /// the look's ends and the looks left.
+    /// the look's ends and the looks left. Without `LOOKS` no lane of `ok` stands at a look or
+    /// marches finely (the caller knows), and the masks that says are constants.
     #[inline(always)]
-    fn resolve_gap(&mut self, d: T, ok: T::Mask, close: T::Mask, near: T::Mask, eps: T) -> GapEnds<T> {
-        let zero = T::zero();
-        let (probed, looked) = (ok & self.probing, ok & self.looking);
+    fn resolve_gap<const LOOKS: bool>(
+        &mut self,
+        d: T,
+        ok: T::Mask,
+        close: T::Mask,
+        near: T::Mask,
+        eps: T,
+    ) -> GapEnds<T> {
+        let (zero, no) = (T::zero(), T::mask_splat(false));
+        let probed = ok & self.probing;
+        let looked = if LOOKS { ok & self.looking } else { no };
         // A look that finds the surface is a hit there.
         let look_hit = looked & close;
         let look_miss = looked & !close;
@@ -382,10 +397,9 @@ impl<T: Real> LaneState<T> {
         let gap = probed & !crossed & before_open;
         // Most steps no lane stands at a look, and few leave a gap: what only those need is
         // left out then (two divisions among it).
-        let no = T::mask_splat(false);
         let (look_on, fine_from) =
-            if T::any(looked) { self.look_again(d, look_miss, before_open, near, eps) } else { (no, no) };
-        let fine = ok & self.fine;
+            if LOOKS && T::any(looked) { self.look_again(d, look_miss, before_open, near, eps) } else { (no, no) };
+        let fine = if LOOKS { ok & self.fine } else { no };
         self.looks_left = T::select(look_on | fine_from, self.looks_left - T::one(), self.looks_left);
         let to_gap = if T::any(gap | look_on | fine_from) { self.dip(d, gap, fine_from) - self.t } else { zero };
         GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap }
