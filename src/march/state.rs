@@ -352,8 +352,17 @@ impl<T: Real> LaneState<T> {
             } else if T::any(ok & self.probing) {
                 let ends = self.resolve_gap::<false>(d, ok, close, near, eps);
                 self.refined_step((d, closing), (ok, close), eps, ends, m)
-            } else {
+            } else if T::any(ok & !d.ge(eps * T::splat(EARLY_PROBE))) {
                 self.refined_step((d, closing), (ok, close), eps, GapEnds::none(), m)
+            } else {
+                // No lane within EARLY_PROBE thresholds of a surface (16 % of Part 6's steps; a
+                // NaN counts as within): none probes or is inside, so each takes its ordinary
+                // step, and the rules above would leave every lane probing, looking and fine
+                // marching nothing, with the shortest reach.
+                let no = T::mask_splat(false);
+                (self.probing, self.looking, self.fine) = (no, no, no);
+                self.reach = T::splat(PROBE);
+                (no, self.relaxed_step(d, m), no)
             }
         } else {
             (ok & d.lt(eps), self.relaxed_step(d, m), T::mask_splat(false))
