@@ -27,6 +27,9 @@ impl FramePlanes {
         let (w, h) = (width as f64, height as f64);
         let (cx, cy) = (w * 0.5, h * 0.5);
         self.slack = slack;
+        // What the old planes marked no longer holds (see `mark`).
+        self.col_sees.clear();
+        self.row_sees.clear();
         self.cols.clear();
         self.cols.extend((0..=width.div_ceil(BLOCK)).map(|i| {
             let x = (i * BLOCK) as f64 - 0.5;
@@ -48,15 +51,18 @@ impl FramePlanes {
     /// of Part 6's 1080p tiles that see nothing each made and tested its whole frustum (1.4
     /// thread-ms of a 34 thread-ms frame between them, live tiles included).
     pub fn mark(&mut self, visible: impl Fn(&Frustum) -> bool) {
+        let slack = self.slack;
         let slab = |w: &[Plane]| {
             let mut planes = [Plane::EVERYWHERE; 6];
-            planes[0] = w[0].grown(self.slack);
-            planes[1] = Plane { n: -w[1].n, d: -w[1].d }.grown(self.slack);
+            planes[0] = w[0].grown(slack);
+            planes[1] = flipped(w[1]).grown(slack);
             visible(&Frustum { planes })
         };
-        let col_sees: Vec<bool> = self.cols.windows(2).map(slab).collect();
-        let row_sees: Vec<bool> = self.rows.windows(2).map(slab).collect();
-        (self.col_sees, self.row_sees) = (col_sees, row_sees);
+        // Refilled in place, as the planes are: a window's frames allocate nothing.
+        self.col_sees.clear();
+        self.col_sees.extend(self.cols.windows(2).map(slab));
+        self.row_sees.clear();
+        self.row_sees.extend(self.rows.windows(2).map(slab));
     }
 
     /// Whether block column `bx` can see the scene (see [`mark`](Self::mark)).
@@ -80,18 +86,23 @@ impl FramePlanes {
     /// the slack.
     #[inline]
     pub fn frustum(&self, (bx0, bx1): (usize, usize), (by0, by1): (usize, usize)) -> Frustum {
-        let flip = |p: Plane| Plane { n: -p.n, d: -p.d };
         let far = self.far.unwrap_or(Plane { n: DVec3::ZERO, d: 1.0 });
         Frustum {
             planes: [
                 self.cols[bx0],
-                flip(self.cols[bx1]),
+                flipped(self.cols[bx1]),
                 self.rows[by0],
-                flip(self.rows[by1]),
+                flipped(self.rows[by1]),
                 far,
                 Plane::EVERYWHERE,
             ]
             .map(|p| p.grown(self.slack)),
         }
     }
+}
+
+/// The half-space on the other side of `p`'s plane.
+#[inline]
+fn flipped(p: Plane) -> Plane {
+    Plane { n: -p.n, d: -p.d }
 }
