@@ -197,8 +197,8 @@ pub use march::{
     PROBE, PROBE_MAX, REFILL_NODES, RayBatch, SettingsError, StepCap, Strategy, TileCost, TileMarcher, refill_wait,
 };
 pub use shade::{
-    AO_REACH, GRAZING_NORMAL, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, facing, penumbra_reference,
-    soft_shadow,
+    AO_REACH, GRAZING_NORMAL, NEAR_SLACK, NearTree, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, facing,
+    near_reach_limit, penumbra_reference, soft_shadow, soft_shadow_near,
 };
 
 // 4. Rendering: tiles over the cores, shading, the frame and its statistics.

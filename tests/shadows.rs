@@ -1,11 +1,17 @@
 //! Soft shadows skip the samples whose outcome is already known; these tests check that the
 //! visibility is bit for bit the one the plain loop gives (every sample evaluated), on every node
-//! kind, for one lane and for packets, and that the skipping does save evaluations.
+//! kind, for one lane and for packets, and that the skipping does save evaluations. Near trees
+//! (smaller trees for the first stretch of the rays) must change no visibility either.
 
 mod common;
 
 use common::{Rng, catalogue};
-use octomarch::{DVec3, Eval, Real, ShadowRays, SimdLanes, V3, compile, simplify, soft_shadow};
+use octomarch::{
+    DVec3, Eval, NEAR_SLACK, NearTree, Real, Sdf, ShadowRays, SimdLanes, V3, compile, near_reach_limit, simplify,
+    soft_shadow, soft_shadow_near, sphere,
+};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The soft shadow with every sample evaluated, masked per lane, written out again as the
 /// oracle: Inigo Quilez's `min k·d/t` over steps of `d` clamped to `[10⁻³, max(0.5, t/5)]`, at
@@ -105,4 +111,78 @@ fn skipped_samples_change_no_visibility_in_packets() {
         }
     }
     assert!(evals < plain_evals, "packets: skipping saved nothing ({evals} of {plain_evals} evaluations)");
+}
+
+/// Where the near-tree test's rays start: within this radius of the origin.
+const NEAR_STARTS: f64 = 2.0;
+
+/// `tree` counting its evaluations in `count`.
+fn counted<T: Real>(tree: &Sdf, count: &Arc<AtomicU64>) -> Eval<T> {
+    let (f, count) = (compile::<T>(tree), count.clone());
+    Box::new(move |p| {
+        count.fetch_add(1, Ordering::Relaxed);
+        f(p)
+    })
+}
+
+#[test]
+fn near_trees_change_no_visibility() {
+    // The scene: a catalogue shape near the origin, a small ball beyond the first trees' region
+    // and a big one beyond the last's (each at least NEAR_SLACK from the region it is left out
+    // of). The near trees are the scene without what lies outside their region: equal to it
+    // wherever it is below NEAR_SLACK there, as the renderer's near trees are.
+    let ball = |r: f64, c: DVec3| sphere(r).unwrap().translate(c).unwrap();
+    let (short, long) = (0.5, near_reach_limit(16.0));
+    let small = ball(0.3, DVec3::new(0.0, NEAR_STARTS + short + NEAR_SLACK + 0.3 + 0.2, 0.0));
+    let big = ball(1.0, DVec3::new(0.0, 0.0, NEAR_STARTS + long + NEAR_SLACK + 1.0 + 0.5));
+    let mut rng = Rng::new(13);
+    let lanes = SimdLanes::LANES;
+    let (near_calls, far_calls) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
+    // Evaluations of the scene's tree without near trees and with them.
+    let (mut alone, mut with_near) = (0, 0);
+    for (name, sdf) in catalogue() {
+        let scene = simplify(&Sdf::union_all(&[sdf.clone(), small.clone(), big.clone()]).unwrap());
+        let first = counted::<SimdLanes>(&simplify(&sdf), &near_calls);
+        let second = counted::<SimdLanes>(&simplify(&sdf.union(&small)), &near_calls);
+        let f = counted::<SimdLanes>(&scene, &far_calls);
+        let near = [NearTree { dist: &first, reach: short }, NearTree { dist: &second, reach: long }];
+        let lipschitz = scene.lipschitz() <= 1.0;
+        for _ in 0..8 {
+            // Hardness 16 or more: the second tree's reach holds for every packet.
+            let k = [16.0, 64.0][(rng.next_u64() % 2) as usize];
+            let starts: Vec<DVec3> = (0..lanes).map(|_| rng.in_ball(DVec3::ZERO, NEAR_STARTS)).collect();
+            // Towards the balls now and then, so that rays pass them.
+            let dirs: Vec<DVec3> = (0..lanes)
+                .map(|i| match i % 3 {
+                    0 => (DVec3::Z * 6.0 + rng.point(1.0)).normalize(),
+                    1 => (DVec3::Y * 3.5 + rng.point(0.5)).normalize(),
+                    _ => rng.point(1.0).normalize_or(DVec3::X),
+                })
+                .collect();
+            let rays = ShadowRays {
+                start: V3::from_lanes(|i| starts[i]),
+                dir: V3::from_lanes(|i| dirs[i]),
+                max_t: SimdLanes::from_lanes(|_| rng.range(1.0, 12.0)),
+                k,
+                active: SimdLanes::mask_from_bits((0..lanes).filter(|i| i % 5 != 2).fold(0, |a, i| a | 1 << i)),
+                lipschitz,
+            };
+            let before = far_calls.load(Ordering::Relaxed);
+            let (want, _) = soft_shadow(&f, &rays);
+            let between = far_calls.load(Ordering::Relaxed);
+            let (got, _) = soft_shadow_near(&near, &f, &rays);
+            alone += between - before;
+            with_near += far_calls.load(Ordering::Relaxed) - between;
+            for i in 0..lanes {
+                let (got, want) = (got.lane(i) as f32, want.lane(i) as f32);
+                assert_eq!(got.to_bits(), want.to_bits(), "{name}, lane {i}, k {k}: {got} != {want}");
+            }
+        }
+    }
+    // Not vacuous: the near trees took the rays' first stretches, the scene's tree the rest.
+    let near = near_calls.load(Ordering::Relaxed);
+    assert!(
+        near > 0 && with_near > 0 && with_near < alone,
+        "the scene's tree: {alone} evaluations alone, {with_near} with the near trees ({near})"
+    );
 }

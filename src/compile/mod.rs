@@ -14,7 +14,7 @@ mod variants;
 
 pub use distance::{Eval, compile};
 pub use material::{MaterialEval, MaterialTable, compile_materials};
-pub use variants::{TileTree, Variants};
+pub use variants::{TileTree, Variant, Variants};
 
 use crate::lanes::f32x8;
 

@@ -5,7 +5,7 @@
 //! [`packet`](super::packet) for shading.
 
 use super::cull::FramePlanes;
-use super::packet::{EffectTrees, Marched, PacketCtx, shade_packet};
+use super::packet::{EffectTrees, Marched, NEAR_REACHES, NearTrees, PacketCtx, shade_packet};
 use super::prepared::EffectsCull;
 use super::tiling::{BLOCK, MAX_CONES, TILE_W, cone_cell, cone_index, tile_cones};
 use super::{Phase, Prepared, Stats, View};
@@ -14,9 +14,21 @@ use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
 use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts, refill_wait};
 use crate::sdf::{Aabb, Ball, RayClip};
-use crate::shade::AO_REACH;
+use crate::shade::{AO_REACH, near_reach_limit};
 use glam::DVec3;
 use std::time::Instant;
+
+/// The box holding the first `reach` of every ray from a point of `starts` towards `light`: a
+/// point `t` along the ray from `s` is `s + (light − s)·σ` with `σ = t/|light − s|`, at most
+/// `σ_max = reach / (the box's distance to the light)`, so it lies between the box and the box
+/// moved `σ_max` of the way to the light. (Grown by 10⁻³ for the rounding of the rays' points.)
+fn first_stretch(starts: &Aabb, light: DVec3, reach: f64) -> Aabb {
+    let (nearest, _) = starts.distance_range(light);
+    let sigma = if nearest > reach { reach / nearest } else { 1.0 };
+    let moved =
+        Aabb { min: starts.min * (1.0 - sigma) + light * sigma, max: starts.max * (1.0 - sigma) + light * sigma };
+    starts.union(&moved).expand(1e-3)
+}
 
 /// Packet footprint in pixels for a lane type: 8×4 for 32 lanes, 4×4 for sixteen, 4×2 for
 /// eight, 1×1 for one (a packet always lies inside one 8×8 block).
@@ -188,12 +200,26 @@ impl<T: Real> Band<'_, T> {
             let reach = hits.expand(AO_REACH + self.slack);
             trees.occlusion = cull.variants.for_box(&reach);
         }
-        if p.lighting.shadows.is_some() {
+        if let Some(k) = p.lighting.shadows {
             // Shadow rays start 2e-3 off the (refined) hit points and end at their light.
             let starts = hits.expand(2e-3 + self.slack);
-            for (tree, light) in trees.per_light.iter_mut().zip(&p.lighting.lights) {
+            let limit = near_reach_limit(k);
+            let lights = trees.per_light.iter_mut().zip(&mut trees.near).zip(&p.lighting.lights);
+            for ((tree, near), light) in lights {
                 let region = starts.union(&Aabb { min: light.pos, max: light.pos });
                 *tree = cull.variants.for_box(&region);
+                let far_nodes = match &*tree {
+                    TileTree::Empty => continue,
+                    TileTree::Full => p.nodes,
+                    TileTree::Pruned(v) => v.nodes,
+                };
+                if let Some(near_variants) = &cull.near {
+                    let candidates = NEAR_REACHES.map(|reach| {
+                        let reach = reach.min(limit);
+                        (near_variants.for_box(&first_stretch(&starts, light.pos, reach)), reach)
+                    });
+                    *near = NearTrees::new(candidates, far_nodes);
+                }
             }
         }
         Some(trees)

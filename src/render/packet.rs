@@ -4,11 +4,14 @@
 use super::band::{BandOut, PhaseClock, packet_shape};
 use super::frame::{heat, to_byte};
 use super::{Phase, Prepared, Stats, View};
-use crate::compile::{Eval, TileTree};
+use crate::compile::{Eval, TileTree, Variant};
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
-use crate::shade::{ShadowRays, ambient_occlusion, facing, normal, penumbra_reference, shade_material, soft_shadow};
+use crate::shade::{
+    NearTree, ShadowRays, ambient_occlusion, facing, normal, penumbra_reference, shade_material, soft_shadow_near,
+};
 use glam::DVec3;
+use std::sync::Arc;
 
 /// What every packet of a band shares, made once per band.
 #[derive(Clone, Copy)]
@@ -186,13 +189,63 @@ pub(crate) const MAX_SHADOW_LIGHTS: usize = 8;
 /// darken them.
 pub(crate) struct EffectTrees<T: Real> {
     pub per_light: [TileTree<T>; MAX_SHADOW_LIGHTS],
+    /// Per light, the trees for the first stretches of its shadow rays (see [`NearTrees`]).
+    pub near: [NearTrees<T>; MAX_SHADOW_LIGHTS],
     pub occlusion: TileTree<T>,
 }
 
 impl<T: Real> EffectTrees<T> {
     /// Every shadow ray and occlusion sample uses the full tree.
     pub fn full() -> Self {
-        EffectTrees { per_light: std::array::from_fn(|_| TileTree::Full), occlusion: TileTree::Full }
+        EffectTrees {
+            per_light: std::array::from_fn(|_| TileTree::Full),
+            near: std::array::from_fn(|_| NearTrees::default()),
+            occlusion: TileTree::Full,
+        }
+    }
+}
+
+/// Reaches of the near trees a tile's shadow rays may march (each clipped to
+/// [`near_reach_limit`]): a third of a packet's samples lie within the first eighth of a unit
+/// (the steps from the surface grow geometrically), three quarters within two units.
+pub(crate) const NEAR_REACHES: [f64; 3] = [0.125, 0.5, 2.0];
+
+/// The near trees of one light for a tile, by increasing reach: each has fewer nodes than the
+/// next (and than the light's tree), the others are left out.
+pub(crate) struct NearTrees<T: Real> {
+    trees: [Option<(Arc<Variant<T>>, f64)>; NEAR_REACHES.len()],
+}
+
+impl<T: Real> Default for NearTrees<T> {
+    fn default() -> Self {
+        NearTrees { trees: std::array::from_fn(|_| None) }
+    }
+}
+
+impl<T: Real> NearTrees<T> {
+    /// From `(tree, reach)` by increasing reach, keeping those with fewer nodes than every tree
+    /// after them, `far` (the light's tree, of `far_nodes` nodes) last.
+    pub fn new(candidates: [(TileTree<T>, f64); NEAR_REACHES.len()], far_nodes: usize) -> Self {
+        let mut trees: [Option<(Arc<Variant<T>>, f64)>; NEAR_REACHES.len()] = std::array::from_fn(|_| None);
+        let mut fewest = far_nodes;
+        for (slot, (tree, reach)) in trees.iter_mut().zip(candidates).rev() {
+            if let TileTree::Pruned(v) = tree
+                && v.nodes < fewest
+            {
+                fewest = v.nodes;
+                *slot = Some((v, reach));
+            }
+        }
+        NearTrees { trees }
+    }
+    /// The trees as [`NearTree`]s, in `out`; returns how many.
+    fn as_near<'a>(&'a self, out: &mut [NearTree<'a, T>; NEAR_REACHES.len()]) -> usize {
+        let mut n = 0;
+        for (v, reach) in self.trees.iter().flatten() {
+            out[n] = NearTree { dist: &v.dist, reach: *reach };
+            n += 1;
+        }
+        n
     }
 }
 
@@ -291,7 +344,13 @@ fn light_visibility<T: Real>(
     }
     let rays =
         ShadowRays { start, dir: *l, max_t: reach, k, active: hit & l.dot(n).ge(T::zero()), lipschitz: p.lipschitz };
-    let (v, e) = if p.dense_shadows { penumbra_reference(f, &rays) } else { soft_shadow(f, &rays) };
+    let (v, e) = if p.dense_shadows {
+        penumbra_reference(f, &rays)
+    } else {
+        let mut near = [NearTree { dist: f, reach: 0.0 }; NEAR_REACHES.len()];
+        let count = ctx.effects.and_then(|s| s.near.get(i)).map_or(0, |n| n.as_near(&mut near));
+        soft_shadow_near(&near[..count], f, &rays)
+    };
     stats.sdf_evals += e as u64 * T::LANES as u64;
     v
 }

@@ -8,7 +8,7 @@ use crate::lanes::Real;
 use crate::march::{CAP_HIT_FACTOR, MarchParams, StepCap};
 use crate::scene::Scene;
 use crate::sdf::{Aabb, Sdf, relocate, simplify};
-use crate::shade::Lighting;
+use crate::shade::{Lighting, NEAR_SLACK};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex, PoisonError};
@@ -86,11 +86,17 @@ pub struct Prepared<T: Real> {
 /// within `AO_REACH` plus the hit's own offset of zero (the tree is 1-Lipschitz): below a slack
 /// of [`AO_SLACK`] or more, where the pruned tree equals the full one. So they may use the tree
 /// pruned to the box of the tile's hit points grown by `AO_REACH`.
+///
+/// Near their start, shadow rays may march trees pruned for the smaller [`NEAR_SLACK`] to the
+/// box their first stretch crosses (see [`soft_shadow_near`](crate::shade::soft_shadow_near)).
 pub struct EffectsCull<T: Real> {
     /// The tree pruned per tile (and light), for `slack`.
     pub variants: Arc<Variants<T>>,
     /// The box outside which the tree is at least the slack.
     pub reach: Aabb,
+    /// The tree pruned per tile and light for the first stretch of its shadow rays, at
+    /// [`NEAR_SLACK`] (`None`: no shadows).
+    pub near: Option<Arc<Variants<T>>>,
 }
 
 /// The least slack for occlusion samples: above [`AO_REACH`](crate::shade::AO_REACH) by more than a hit's offset from
@@ -121,10 +127,15 @@ impl<T: Real> EffectsCull<T> {
         if !span.is_finite() {
             return None;
         }
-        if let Some(p) = previous.filter(|p| p.variants.slack() == slack) {
-            return Some(EffectsCull { variants: p.variants.clone(), reach: p.reach });
-        }
-        Some(EffectsCull { variants: Arc::new(Variants::new(tree, slack)), reach: tree.bounds_at(slack) })
+        let same = previous.filter(|p| p.variants.slack() == slack);
+        let variants = same.map_or_else(|| Arc::new(Variants::new(tree, slack)), |p| p.variants.clone());
+        let reach = same.map_or_else(|| tree.bounds_at(slack), |p| p.reach);
+        let near = lighting.shadows.map(|_| match previous.and_then(|p| p.near.as_ref()) {
+            Some(n) => n.clone(),
+            None if slack == NEAR_SLACK => variants.clone(),
+            None => Arc::new(Variants::new(tree, NEAR_SLACK)),
+        });
+        Some(EffectsCull { variants, reach, near })
     }
 }
 

@@ -83,6 +83,44 @@ pub struct ShadowRays<T: Real> {
 /// the tree to be 1-Lipschitz: `lipschitz` says it is (otherwise every sample is evaluated).
 #[inline]
 pub fn soft_shadow<T: Real>(f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
+    soft_shadow_near(&[], f, rays)
+}
+
+/// A tree a packet's shadow rays may march instead of the full one while every ray it samples
+/// is within `reach` of its start: smaller, since it only has to hold the box those first
+/// stretches of the rays cross.
+#[derive(Clone, Copy)]
+pub struct NearTree<'a, T: Real> {
+    /// Equal to the scene's tree wherever that is below [`NEAR_SLACK`] within the first `reach`
+    /// of the packet's rays, and at least [`NEAR_SLACK`] wherever the scene's tree is.
+    pub dist: &'a Eval<T>,
+    /// How far along its rays the tree holds; at most [`near_reach_limit`].
+    pub reach: f64,
+}
+
+/// The slack of near trees: the longest step near the start. Where the scene's tree is at
+/// least this, a sample near the start steps by the longest step whatever its value.
+pub const NEAR_SLACK: f64 = SHADOW_STEP;
+
+/// How far along a shadow ray of hardness `k` a near tree may hold: while steps are capped at
+/// [`NEAR_SLACK`] (`t ≤ 5·NEAR_SLACK`) and a distance of [`NEAR_SLACK`] puts `k·d/t` at 1 or
+/// above (`t ≤ k·NEAR_SLACK`). There a sample the near tree puts at [`NEAR_SLACK`] or above
+/// (the scene's tree is too) neither lowers the result nor changes its step.
+#[inline]
+pub fn near_reach_limit(k: f64) -> f64 {
+    (NEAR_SLACK / SHADOW_STEP_GROWTH).min(k * NEAR_SLACK)
+}
+
+/// [`soft_shadow`] marching the first of `near` (ordered by reach) that holds every point the
+/// packet evaluates next, and `f` past them: the same visibility, with fewer nodes evaluated.
+///
+/// Why the result stays the one `f` gives: a near tree's sample below [`NEAR_SLACK`] is the
+/// scene's; one at or above it lowers nothing and steps the longest step, as the scene's does.
+/// Its value is taken as at most [`NEAR_SLACK`] for the dips between it and the next sample
+/// (which may lie past its reach, where only the scene's tree bounds the ray), and a skip after
+/// it lands within its reach (where the near tree's lower bound is the scene's).
+#[inline]
+pub fn soft_shadow_near<T: Real>(near: &[NearTree<'_, T>], f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
     let &ShadowRays { start: p, dir: l, max_t, k, active, lipschitz } = rays;
     let k = T::splat(k);
     let cap = T::splat(SHADOW_SAMPLES);
@@ -101,8 +139,24 @@ pub fn soft_shadow<T: Real>(f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
         let longest = longest_step(t);
         skippable(bound, t, res) & skippable(bound - longest, t + longest, res)
     };
+    // The near tree marched now (`near.len()`: `f`); lanes only move outwards, so it only grows.
+    let mut tree = 0;
     while T::any(marching | looking) {
-        let d = f(&(p + l * T::select(looking, between, t)));
+        let at = T::select(looking, between, t);
+        let live = marching | looking;
+        while tree < near.len() && T::any(live & at.gt(T::splat(near[tree].reach))) {
+            tree += 1;
+        }
+        let (d, known, reach) = match near.get(tree) {
+            Some(n) => {
+                let d = (n.dist)(&(p + l * at));
+                (d, d.min(T::splat(NEAR_SLACK)), T::splat(n.reach))
+            }
+            None => {
+                let d = f(&(p + l * at));
+                (d, d, T::splat(f64::INFINITY))
+            }
+        };
         evals += 1;
         res = T::select(looking, res.min(k * d / between), res);
         let sampled = marching & !looking;
@@ -112,7 +166,7 @@ pub fn soft_shadow<T: Real>(f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
         between = T::select(looking, t - y, between);
         res = T::select(sampled, sample, res);
         let step = d.clamp(T::splat(1e-3), longest_step(t));
-        previous = T::select(sampled, d, previous);
+        previous = T::select(sampled, known, previous);
         s = T::select(sampled, step, s);
         t = T::select(sampled, t + step, t);
         taken = taken + T::select(sampled, one, zero);
@@ -123,7 +177,9 @@ pub fn soft_shadow<T: Real>(f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
         // A margin keeps f32 rounding of the samples from ever deciding a skip. (A lane that
         // looks next may skip with the result before its look: a higher result skips less.)
         let mut bound = d - step - T::splat(1e-4) * (one + t);
-        let mut skip = sampled & marching & skippable_pair(bound, t, res);
+        // Both samples a skip looks at lie within the tree's reach.
+        let within = |t: T| (t + longest_step(t)).le(reach);
+        let mut skip = sampled & marching & skippable_pair(bound, t, res) & within(t);
         while T::any(skip) {
             let longest = longest_step(t);
             t = T::select(skip, t + longest, t);
@@ -131,7 +187,7 @@ pub fn soft_shadow<T: Real>(f: &Eval<T>, rays: &ShadowRays<T>) -> (T, u32) {
             previous = T::select(skip, T::splat(NO_PREVIOUS), previous);
             bound = bound - longest;
             marching = marching & !(skip & (t.ge(max_t) | taken.ge(cap)));
-            skip = skip & marching & skippable_pair(bound, t, res);
+            skip = skip & marching & skippable_pair(bound, t, res) & within(t);
         }
     }
     (res.clamp(T::zero(), T::one()), evals)
