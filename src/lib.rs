@@ -198,7 +198,7 @@ pub use march::{
 };
 pub use shade::{
     AO_REACH, GRAZING_NORMAL, NEAR_SLACK, NearTree, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, facing,
-    near_reach_limit, penumbra_reference, soft_shadow, soft_shadow_near,
+    near_exact_limit, near_reach_limit, penumbra_reference, soft_shadow, soft_shadow_near,
 };
 
 // 4. Rendering: tiles over the cores, shading, the frame and its statistics.

@@ -7,8 +7,8 @@ mod common;
 
 use common::{Rng, catalogue};
 use octomarch::{
-    DVec3, Eval, NEAR_SLACK, NearTree, Real, Sdf, ShadowRays, SimdLanes, V3, compile, near_reach_limit, simplify,
-    soft_shadow, soft_shadow_near, sphere,
+    DVec3, Eval, NEAR_SLACK, NearTree, PENUMBRA_TOLERANCE, Real, Sdf, ShadowRays, SimdLanes, V3, compile,
+    near_exact_limit, near_reach_limit, penumbra_reference, simplify, soft_shadow, soft_shadow_near, sphere,
 };
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -132,7 +132,7 @@ fn near_trees_change_no_visibility() {
     // of). The near trees are the scene without what lies outside their region: equal to it
     // wherever it is below NEAR_SLACK there, as the renderer's near trees are.
     let ball = |r: f64, c: DVec3| sphere(r).unwrap().translate(c).unwrap();
-    let (short, long) = (0.5, near_reach_limit(16.0));
+    let (short, long) = (0.5, near_exact_limit(16.0));
     let small = ball(0.3, DVec3::new(0.0, NEAR_STARTS + short + NEAR_SLACK + 0.3 + 0.2, 0.0));
     let big = ball(1.0, DVec3::new(0.0, 0.0, NEAR_STARTS + long + NEAR_SLACK + 1.0 + 0.5));
     let mut rng = Rng::new(13);
@@ -185,4 +185,65 @@ fn near_trees_change_no_visibility() {
         near > 0 && with_near > 0 && with_near < alone,
         "the scene's tree: {alone} evaluations alone, {with_near} with the near trees ({near})"
     );
+}
+
+#[test]
+fn near_trees_past_the_exact_limit_keep_the_model() {
+    // As above, with a second near tree reaching as far as the model allows (k = 8: 4 units,
+    // past the exact 2.5): a ball between the two regions is in the second tree only, one beyond
+    // the second's region in the scene's tree only. Past the exact limit a sample may step
+    // further than the scene tree's would, but every value taken is the scene's below the
+    // slack and above it elsewhere, so the visibility is never darker than the model's (the
+    // reference's, within its tolerance); and it stays within half a grey level of the scene
+    // tree's own march (on these rays it is the same on every lane).
+    let k = 8.0;
+    let ball = |r: f64, c: DVec3| sphere(r).unwrap().translate(c).unwrap();
+    let (exact, model) = (near_exact_limit(k), near_reach_limit(k));
+    assert!(model > exact);
+    let middle = ball(0.3, DVec3::new(0.0, NEAR_STARTS + exact + NEAR_SLACK + 0.3 + 0.2, 0.0));
+    let beyond = ball(1.0, DVec3::new(0.0, 0.0, NEAR_STARTS + model + NEAR_SLACK + 1.0 + 0.5));
+    let mut rng = Rng::new(14);
+    let lanes = SimdLanes::LANES;
+    let (near_calls, far_calls) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
+    let second_calls = Arc::new(AtomicU64::new(0));
+    for (name, sdf) in catalogue().into_iter().step_by(3) {
+        let scene = simplify(&Sdf::union_all(&[sdf.clone(), middle.clone(), beyond.clone()]).unwrap());
+        let first = counted::<SimdLanes>(&simplify(&sdf), &near_calls);
+        let second = counted::<SimdLanes>(&simplify(&sdf.union(&middle)), &second_calls);
+        let f = counted::<SimdLanes>(&scene, &far_calls);
+        let near = [NearTree { dist: &first, reach: exact }, NearTree { dist: &second, reach: model }];
+        let lipschitz = scene.lipschitz() <= 1.0;
+        for _ in 0..2 {
+            let starts: Vec<DVec3> = (0..lanes).map(|_| rng.in_ball(DVec3::ZERO, NEAR_STARTS)).collect();
+            let dirs: Vec<DVec3> = (0..lanes)
+                .map(|i| match i % 3 {
+                    0 => (DVec3::Z * 8.0 + rng.point(1.0)).normalize(),
+                    1 => (DVec3::Y * 5.5 + rng.point(0.5)).normalize(),
+                    _ => rng.point(1.0).normalize_or(DVec3::X),
+                })
+                .collect();
+            let rays = ShadowRays {
+                start: V3::from_lanes(|i| starts[i]),
+                dir: V3::from_lanes(|i| dirs[i]),
+                max_t: SimdLanes::from_lanes(|_| rng.range(1.0, 12.0)),
+                k,
+                active: SimdLanes::mask_splat(true),
+                lipschitz,
+            };
+            let (plain, _) = soft_shadow(&f, &rays);
+            let (got, _) = soft_shadow_near(&near, &f, &rays);
+            let (model_v, _) = penumbra_reference(&f, &rays);
+            for i in 0..lanes {
+                let (got, plain, model_v) = (got.lane(i), plain.lane(i), model_v.lane(i));
+                assert!(
+                    got >= model_v - PENUMBRA_TOLERANCE - 1e-6,
+                    "{name}, lane {i}: {got} darker than the model's {model_v}"
+                );
+                assert!((got - plain).abs() <= PENUMBRA_TOLERANCE, "{name}, lane {i}: {got} against {plain} alone");
+            }
+        }
+    }
+    // Not vacuous: the second tree took the stretch past the exact limit.
+    let (first, second) = (near_calls.load(Ordering::Relaxed), second_calls.load(Ordering::Relaxed));
+    assert!(first > 0 && second > 0, "near trees evaluated {first} and {second} times");
 }

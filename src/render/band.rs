@@ -5,7 +5,7 @@
 //! [`packet`](super::packet) for shading.
 
 use super::cull::FramePlanes;
-use super::packet::{EffectTrees, Marched, NEAR_REACHES, NearTrees, PacketCtx, shade_packet};
+use super::packet::{EffectTrees, Marched, NearTrees, PacketCtx, near_tree_reaches, shade_packet};
 use super::prepared::EffectsCull;
 use super::tiling::{BLOCK, MAX_CONES, TILE_W, cone_cell, cone_index, tile_cones};
 use super::{Phase, Prepared, Stats, View};
@@ -14,7 +14,7 @@ use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
 use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts, refill_wait};
 use crate::sdf::{Aabb, Ball, RayClip};
-use crate::shade::{AO_REACH, near_reach_limit};
+use crate::shade::AO_REACH;
 use glam::DVec3;
 use std::time::Instant;
 
@@ -203,7 +203,7 @@ impl<T: Real> Band<'_, T> {
         if let Some(k) = p.lighting.shadows {
             // Shadow rays start 2e-3 off the (refined) hit points and end at their light.
             let starts = hits.expand(2e-3 + self.slack);
-            let limit = near_reach_limit(k);
+            let reaches = near_tree_reaches(k);
             let lights = trees.per_light.iter_mut().zip(&mut trees.near).zip(&p.lighting.lights);
             for ((tree, near), light) in lights {
                 let region = starts.union(&Aabb { min: light.pos, max: light.pos });
@@ -214,10 +214,8 @@ impl<T: Real> Band<'_, T> {
                     TileTree::Pruned(v) => v.nodes,
                 };
                 if let Some(near_variants) = &cull.near {
-                    let candidates = NEAR_REACHES.map(|reach| {
-                        let reach = reach.min(limit);
-                        (near_variants.for_box(&first_stretch(&starts, light.pos, reach)), reach)
-                    });
+                    let candidates =
+                        reaches.map(|reach| (near_variants.for_box(&first_stretch(&starts, light.pos, reach)), reach));
                     *near = NearTrees::new(candidates, far_nodes);
                 }
             }

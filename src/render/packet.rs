@@ -8,7 +8,8 @@ use crate::compile::{Eval, TileTree, Variant};
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
 use crate::shade::{
-    NearTree, ShadowRays, ambient_occlusion, facing, normal, penumbra_reference, shade_material, soft_shadow_near,
+    NearTree, ShadowRays, ambient_occlusion, facing, near_exact_limit, near_reach_limit, normal, penumbra_reference,
+    shade_material, soft_shadow_near,
 };
 use glam::DVec3;
 use std::sync::Arc;
@@ -205,15 +206,27 @@ impl<T: Real> EffectTrees<T> {
     }
 }
 
-/// Reaches of the near trees a tile's shadow rays may march (each clipped to
-/// [`near_reach_limit`]): a third of a packet's samples lie within the first eighth of a unit
-/// (the steps from the surface grow geometrically), three quarters within two units.
-pub(crate) const NEAR_REACHES: [f64; 3] = [0.125, 0.5, 2.0];
+/// Reaches of the near trees a tile's shadow rays may march, the last two as far as they may
+/// go (see [`near_tree_reaches`]): a third of a packet's samples lie within the first eighth of a
+/// unit (the steps from the surface grow geometrically), three quarters within two units.
+const FIRST_REACHES: [f64; 2] = [0.125, 0.5];
+
+/// Near trees a light may have for a tile.
+pub(crate) const NEAR_TREES: usize = FIRST_REACHES.len() + 2;
+
+/// The near trees' reaches for hardness `k`: [`FIRST_REACHES`], then as far as the samples stay
+/// the scene tree's ([`near_exact_limit`]), then as far as the model does ([`near_reach_limit`]).
+/// On the showcase (k = 12: 2.5 and 6 units, 640×360) the last takes a shadow sample from 25.3
+/// nodes to 23.3, every picture compared identical.
+pub(crate) fn near_tree_reaches(k: f64) -> [f64; NEAR_TREES] {
+    let (exact, model) = (near_exact_limit(k), near_reach_limit(k));
+    [FIRST_REACHES[0].min(exact), FIRST_REACHES[1].min(exact), exact, model]
+}
 
 /// The near trees of one light for a tile, by increasing reach: each has fewer nodes than the
 /// next (and than the light's tree), the others are left out.
 pub(crate) struct NearTrees<T: Real> {
-    trees: [Option<(Arc<Variant<T>>, f64)>; NEAR_REACHES.len()],
+    trees: [Option<(Arc<Variant<T>>, f64)>; NEAR_TREES],
 }
 
 impl<T: Real> Default for NearTrees<T> {
@@ -225,8 +238,8 @@ impl<T: Real> Default for NearTrees<T> {
 impl<T: Real> NearTrees<T> {
     /// From `(tree, reach)` by increasing reach, keeping those with fewer nodes than every tree
     /// after them, `far` (the light's tree, of `far_nodes` nodes) last.
-    pub fn new(candidates: [(TileTree<T>, f64); NEAR_REACHES.len()], far_nodes: usize) -> Self {
-        let mut trees: [Option<(Arc<Variant<T>>, f64)>; NEAR_REACHES.len()] = std::array::from_fn(|_| None);
+    pub fn new(candidates: [(TileTree<T>, f64); NEAR_TREES], far_nodes: usize) -> Self {
+        let mut trees: [Option<(Arc<Variant<T>>, f64)>; NEAR_TREES] = std::array::from_fn(|_| None);
         let mut fewest = far_nodes;
         for (slot, (tree, reach)) in trees.iter_mut().zip(candidates).rev() {
             if let TileTree::Pruned(v) = tree
@@ -239,7 +252,7 @@ impl<T: Real> NearTrees<T> {
         NearTrees { trees }
     }
     /// The trees as [`NearTree`]s, in `out`; returns how many.
-    fn as_near<'a>(&'a self, out: &mut [NearTree<'a, T>; NEAR_REACHES.len()]) -> usize {
+    fn as_near<'a>(&'a self, out: &mut [NearTree<'a, T>; NEAR_TREES]) -> usize {
         let mut n = 0;
         for (v, reach) in self.trees.iter().flatten() {
             out[n] = NearTree { dist: &v.dist, reach: *reach };
@@ -347,7 +360,7 @@ fn light_visibility<T: Real>(
     let (v, e) = if p.dense_shadows {
         penumbra_reference(f, &rays)
     } else {
-        let mut near = [NearTree { dist: f, reach: 0.0 }; NEAR_REACHES.len()];
+        let mut near = [NearTree { dist: f, reach: 0.0 }; NEAR_TREES];
         let count = ctx.effects.and_then(|s| s.near.get(i)).map_or(0, |n| n.as_near(&mut near));
         soft_shadow_near(&near[..count], f, &rays)
     };

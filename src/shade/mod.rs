@@ -13,4 +13,4 @@ pub use normals::{GRAZING_NORMAL, NormalMode, NormalSettings, facing, normal};
 pub use occlusion::{AO_REACH, ambient_occlusion};
 pub use penumbra::{PENUMBRA_TOLERANCE, penumbra_reference};
 pub use phong::{Light, Lighting, shade_material};
-pub use shadow::{NEAR_SLACK, NearTree, ShadowRays, near_reach_limit, soft_shadow, soft_shadow_near};
+pub use shadow::{NEAR_SLACK, NearTree, ShadowRays, near_exact_limit, near_reach_limit, soft_shadow, soft_shadow_near};

@@ -102,17 +102,30 @@ pub struct NearTree<'a, T: Real> {
 /// least this, a sample near the start steps by the longest step whatever its value.
 pub const NEAR_SLACK: f64 = SHADOW_STEP;
 
-/// How far along a shadow ray of hardness `k` a near tree may hold: while steps are capped at
-/// [`NEAR_SLACK`] (`t ≤ 5·NEAR_SLACK`) and a distance of [`NEAR_SLACK`] puts `k·d/t` at 1 or
-/// above (`t ≤ k·NEAR_SLACK`). There a sample the near tree puts at [`NEAR_SLACK`] or above
-/// (the scene's tree is too) neither lowers the result nor changes its step.
+/// How far along a shadow ray of hardness `k` a near tree may hold: while a distance of
+/// [`NEAR_SLACK`] puts `k·d/t` at 1 or above (`t ≤ k·NEAR_SLACK`), a sample the near tree puts at
+/// [`NEAR_SLACK`] or above (the scene's tree is too) cannot lower the visibility, so the model's
+/// visibility (the minimum over the continuous ray) is the scene tree's. Within
+/// [`near_exact_limit`] the samples are the scene tree's too; past it a sample whose distance is
+/// between the slack and the longest step may step further than the scene tree's would, as the
+/// light's own pruned tree may past five of its slacks.
 #[inline]
 pub fn near_reach_limit(k: f64) -> f64 {
-    (NEAR_SLACK / SHADOW_STEP_GROWTH).min(k * NEAR_SLACK)
+    k * NEAR_SLACK
+}
+
+/// How far a near tree leaves every sample where the scene's tree puts it: also while steps are
+/// capped at [`NEAR_SLACK`] (`t ≤ 5·NEAR_SLACK`), so that a sample at or above the slack steps the
+/// longest step whatever its value. Within it the visibility is the scene tree's bit for bit.
+#[inline]
+pub fn near_exact_limit(k: f64) -> f64 {
+    near_reach_limit(k).min(NEAR_SLACK / SHADOW_STEP_GROWTH)
 }
 
 /// [`soft_shadow`] marching the first of `near` (ordered by reach) that holds every point the
-/// packet evaluates next, and `f` past them: the same visibility, with fewer nodes evaluated.
+/// packet evaluates next, and `f` past them: the same visibility where every reach is within
+/// [`near_exact_limit`] (the model's past it, see [`near_reach_limit`]), with fewer nodes
+/// evaluated.
 ///
 /// Why the result stays the one `f` gives: a near tree's sample below [`NEAR_SLACK`] is the
 /// scene's; one at or above it lowers nothing and steps the longest step, as the scene's does.
