@@ -125,52 +125,94 @@ fn counted<T: Real>(tree: &Sdf, count: &Arc<AtomicU64>) -> Eval<T> {
     })
 }
 
+/// The near-tree tests' two balls and their centres: one of radius 0.3 just past the region of
+/// a tree reaching `inner` (NEAR_SLACK and a margin beyond it), one of radius 1 just past that of
+/// a tree reaching `outer`.
+fn near_balls(inner: f64, outer: f64) -> ((DVec3, Sdf), (DVec3, Sdf)) {
+    let ball = |r: f64, c: DVec3| (c, sphere(r).unwrap().translate(c).unwrap());
+    (
+        ball(0.3, DVec3::new(0.0, NEAR_STARTS + inner + NEAR_SLACK + 0.3 + 0.2, 0.0)),
+        ball(1.0, DVec3::new(0.0, 0.0, NEAR_STARTS + outer + NEAR_SLACK + 1.0 + 0.5)),
+    )
+}
+
+/// The near-tree tests' trees: the scene (`shape`, an inner ball and an outer one), the first
+/// near tree (`shape` alone) and the second (`shape` and the inner ball), each counting its
+/// evaluations in its counter.
+struct NearScene {
+    scene: Eval<SimdLanes>,
+    first: Eval<SimdLanes>,
+    second: Eval<SimdLanes>,
+    lipschitz: bool,
+}
+
+impl NearScene {
+    fn new(shape: &Sdf, (inner, outer): (&Sdf, &Sdf), counts: [&Arc<AtomicU64>; 3]) -> Self {
+        let scene = simplify(&Sdf::union_all(&[shape.clone(), inner.clone(), outer.clone()]).unwrap());
+        NearScene {
+            first: counted(&simplify(shape), counts[0]),
+            second: counted(&simplify(&shape.union(inner)), counts[1]),
+            scene: counted(&scene, counts[2]),
+            lipschitz: scene.lipschitz() <= 1.0,
+        }
+    }
+}
+
+/// A packet of shadow rays for the near-tree tests: starts within [`NEAR_STARTS`] of the origin,
+/// a third of the rays aimed near each of the two balls at `towards` (so that rays pass them),
+/// the rest anywhere, ends from 1 to 12 units.
+fn near_rays(
+    rng: &mut Rng,
+    towards: (DVec3, DVec3),
+    k: f64,
+    active: <SimdLanes as Real>::Mask,
+    lipschitz: bool,
+) -> ShadowRays<SimdLanes> {
+    let lanes = SimdLanes::LANES;
+    let starts: Vec<DVec3> = (0..lanes).map(|_| rng.in_ball(DVec3::ZERO, NEAR_STARTS)).collect();
+    let dirs: Vec<DVec3> = (0..lanes)
+        .map(|i| match i % 3 {
+            0 => (towards.1 + rng.point(1.0)).normalize(),
+            1 => (towards.0 + rng.point(0.5)).normalize(),
+            _ => rng.point(1.0).normalize_or(DVec3::X),
+        })
+        .collect();
+    ShadowRays {
+        start: V3::from_lanes(|i| starts[i]),
+        dir: V3::from_lanes(|i| dirs[i]),
+        max_t: SimdLanes::from_lanes(|_| rng.range(1.0, 12.0)),
+        k,
+        active,
+        lipschitz,
+    }
+}
+
 #[test]
 fn near_trees_change_no_visibility() {
     // The scene: a catalogue shape near the origin, a small ball beyond the first trees' region
     // and a big one beyond the last's (each at least NEAR_SLACK from the region it is left out
     // of). The near trees are the scene without what lies outside their region: equal to it
     // wherever it is below NEAR_SLACK there, as the renderer's near trees are.
-    let ball = |r: f64, c: DVec3| sphere(r).unwrap().translate(c).unwrap();
     let (short, long) = (0.5, near_exact_limit(16.0));
-    let small = ball(0.3, DVec3::new(0.0, NEAR_STARTS + short + NEAR_SLACK + 0.3 + 0.2, 0.0));
-    let big = ball(1.0, DVec3::new(0.0, 0.0, NEAR_STARTS + long + NEAR_SLACK + 1.0 + 0.5));
+    let ((small_at, small), (big_at, big)) = near_balls(short, long);
     let mut rng = Rng::new(13);
     let lanes = SimdLanes::LANES;
     let (near_calls, far_calls) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
     // Evaluations of the scene's tree without near trees and with them.
     let (mut alone, mut with_near) = (0, 0);
     for (name, sdf) in catalogue() {
-        let scene = simplify(&Sdf::union_all(&[sdf.clone(), small.clone(), big.clone()]).unwrap());
-        let first = counted::<SimdLanes>(&simplify(&sdf), &near_calls);
-        let second = counted::<SimdLanes>(&simplify(&sdf.union(&small)), &near_calls);
-        let f = counted::<SimdLanes>(&scene, &far_calls);
-        let near = [NearTree { dist: &first, reach: short }, NearTree { dist: &second, reach: long }];
-        let lipschitz = scene.lipschitz() <= 1.0;
+        let trees = NearScene::new(&sdf, (&small, &big), [&near_calls, &near_calls, &far_calls]);
+        let (f, lipschitz) = (&trees.scene, trees.lipschitz);
+        let near = [NearTree { dist: &trees.first, reach: short }, NearTree { dist: &trees.second, reach: long }];
         for _ in 0..8 {
             // Hardness 16 or more: the second tree's reach holds for every packet.
             let k = [16.0, 64.0][(rng.next_u64() % 2) as usize];
-            let starts: Vec<DVec3> = (0..lanes).map(|_| rng.in_ball(DVec3::ZERO, NEAR_STARTS)).collect();
-            // Towards the balls now and then, so that rays pass them.
-            let dirs: Vec<DVec3> = (0..lanes)
-                .map(|i| match i % 3 {
-                    0 => (DVec3::Z * 6.0 + rng.point(1.0)).normalize(),
-                    1 => (DVec3::Y * 3.5 + rng.point(0.5)).normalize(),
-                    _ => rng.point(1.0).normalize_or(DVec3::X),
-                })
-                .collect();
-            let rays = ShadowRays {
-                start: V3::from_lanes(|i| starts[i]),
-                dir: V3::from_lanes(|i| dirs[i]),
-                max_t: SimdLanes::from_lanes(|_| rng.range(1.0, 12.0)),
-                k,
-                active: SimdLanes::mask_from_bits((0..lanes).filter(|i| i % 5 != 2).fold(0, |a, i| a | 1 << i)),
-                lipschitz,
-            };
+            let active = SimdLanes::mask_from_bits((0..lanes).filter(|i| i % 5 != 2).fold(0, |a, i| a | 1 << i));
+            let rays = near_rays(&mut rng, (small_at, big_at), k, active, lipschitz);
             let before = far_calls.load(Ordering::Relaxed);
-            let (want, _) = soft_shadow(&f, &rays);
+            let (want, _) = soft_shadow(f, &rays);
             let between = far_calls.load(Ordering::Relaxed);
-            let (got, _) = soft_shadow_near(&near, &f, &rays);
+            let (got, _) = soft_shadow_near(&near, f, &rays);
             alone += between - before;
             with_near += far_calls.load(Ordering::Relaxed) - between;
             for i in 0..lanes {
@@ -197,42 +239,22 @@ fn near_trees_past_the_exact_limit_keep_the_model() {
     // reference's, within its tolerance); and it stays within half a grey level of the scene
     // tree's own march (on these rays it is the same on every lane).
     let k = 8.0;
-    let ball = |r: f64, c: DVec3| sphere(r).unwrap().translate(c).unwrap();
     let (exact, model) = (near_exact_limit(k), near_reach_limit(k));
     assert!(model > exact);
-    let middle = ball(0.3, DVec3::new(0.0, NEAR_STARTS + exact + NEAR_SLACK + 0.3 + 0.2, 0.0));
-    let beyond = ball(1.0, DVec3::new(0.0, 0.0, NEAR_STARTS + model + NEAR_SLACK + 1.0 + 0.5));
+    let ((middle_at, middle), (beyond_at, beyond)) = near_balls(exact, model);
     let mut rng = Rng::new(14);
     let lanes = SimdLanes::LANES;
     let (near_calls, far_calls) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
     let second_calls = Arc::new(AtomicU64::new(0));
     for (name, sdf) in catalogue().into_iter().step_by(3) {
-        let scene = simplify(&Sdf::union_all(&[sdf.clone(), middle.clone(), beyond.clone()]).unwrap());
-        let first = counted::<SimdLanes>(&simplify(&sdf), &near_calls);
-        let second = counted::<SimdLanes>(&simplify(&sdf.union(&middle)), &second_calls);
-        let f = counted::<SimdLanes>(&scene, &far_calls);
-        let near = [NearTree { dist: &first, reach: exact }, NearTree { dist: &second, reach: model }];
-        let lipschitz = scene.lipschitz() <= 1.0;
+        let trees = NearScene::new(&sdf, (&middle, &beyond), [&near_calls, &second_calls, &far_calls]);
+        let (f, lipschitz) = (&trees.scene, trees.lipschitz);
+        let near = [NearTree { dist: &trees.first, reach: exact }, NearTree { dist: &trees.second, reach: model }];
         for _ in 0..2 {
-            let starts: Vec<DVec3> = (0..lanes).map(|_| rng.in_ball(DVec3::ZERO, NEAR_STARTS)).collect();
-            let dirs: Vec<DVec3> = (0..lanes)
-                .map(|i| match i % 3 {
-                    0 => (DVec3::Z * 8.0 + rng.point(1.0)).normalize(),
-                    1 => (DVec3::Y * 5.5 + rng.point(0.5)).normalize(),
-                    _ => rng.point(1.0).normalize_or(DVec3::X),
-                })
-                .collect();
-            let rays = ShadowRays {
-                start: V3::from_lanes(|i| starts[i]),
-                dir: V3::from_lanes(|i| dirs[i]),
-                max_t: SimdLanes::from_lanes(|_| rng.range(1.0, 12.0)),
-                k,
-                active: SimdLanes::mask_splat(true),
-                lipschitz,
-            };
-            let (plain, _) = soft_shadow(&f, &rays);
-            let (got, _) = soft_shadow_near(&near, &f, &rays);
-            let (model_v, _) = penumbra_reference(&f, &rays);
+            let rays = near_rays(&mut rng, (middle_at, beyond_at), k, SimdLanes::mask_splat(true), lipschitz);
+            let (plain, _) = soft_shadow(f, &rays);
+            let (got, _) = soft_shadow_near(&near, f, &rays);
+            let (model_v, _) = penumbra_reference(f, &rays);
             for i in 0..lanes {
                 let (got, plain, model_v) = (got.lane(i), plain.lane(i), model_v.lane(i));
                 assert!(
