@@ -2,11 +2,12 @@
 
 use super::balls::fuse_balls;
 use super::inline::{Child, inline_leaf};
+use super::repeat::Repeated;
 use super::rigid::rigid;
 use crate::lanes::{Real, V3};
 use crate::sdf::{
-    Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, prune_box, repeat_point, scaled_primitive,
-    smooth_max, smooth_min, twist_correct, twist_point, warp_correct,
+    Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, scaled_primitive, smooth_max,
+    smooth_min, twist_correct, twist_point, warp_correct,
 };
 use glam::DVec3;
 
@@ -82,7 +83,10 @@ pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
             let m = T::splat(s.min_element());
             Box::new(move |p| f(&p.mul_elem(inv)) * m)
         }
-        Node::Repeat { child, period } => repeat(child, *period),
+        Node::Repeat { child, period } => {
+            let r = Repeated::<T>::new(child, *period, None);
+            Box::new(move |p| r.eval(p))
+        }
         Node::Mirror { child, axes } => {
             let f = node::<T>(child);
             let [ax, ay, az] = *axes;
@@ -189,32 +193,47 @@ fn sphere_at<T: Real>(sphere: &Sdf, c: DVec3) -> Eval<T> {
 fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     let op = |a: T, b: T| if UNION { a.min(b) } else { a.max(b) };
     let (balls, rest) = if UNION { fuse_balls::<T>(children) } else { (Vec::new(), children.iter().collect()) };
-    // Primitive children are evaluated in this closure, the others through their own.
-    let (mut leaves, mut fs) = (Vec::new(), Vec::new());
+    // Primitive children are evaluated in this closure, the others through their own; a
+    // union's repetitions last, each under the minimum so far (see `Repeated::eval_below`).
+    let (mut leaves, mut fs, mut repeats) = (Vec::new(), Vec::new(), Vec::new());
     for c in rest {
         match inline_leaf::<T>(c) {
             Some(leaf) => leaves.push(leaf),
+            None if UNION => match Repeated::of(c) {
+                Some(r) => repeats.push(r),
+                None => fs.push(node::<T>(c)),
+            },
             None => fs.push(node::<T>(c)),
         }
     }
-    match (balls.len() + leaves.len(), fs.len()) {
-        // One child that is a closure: the node is that closure (op with ±∞ leaves it as is).
-        (0, 1) => return fs.pop().expect("one child"),
-        // One or two children: no loop (a loop over closures kept the result in memory: Part 4's
-        // intersection of a box and a scaled sphere took 33 ns an evaluation so, 22 without).
-        (inline, closures) if (1..=2).contains(&(inline + closures)) => {
-            let mut kids = balls
-                .into_iter()
-                .map(Child::Balls)
-                .chain(leaves.into_iter().map(Child::Leaf))
-                .chain(fs.into_iter().map(Child::Closure));
-            let a = kids.next().expect("a child");
-            return match kids.next() {
-                Some(b) => Box::new(move |p| op(a.eval(p), b.eval(p))),
-                None => Box::new(move |p| a.eval(p)),
-            };
-        }
-        _ => {}
+    // A union of repetitions alone evaluates the first as it is.
+    if balls.len() + leaves.len() + fs.len() == 0
+        && let Some(r) = repeats.pop()
+    {
+        fs.push(Box::new(move |p| r.eval(p)));
+    }
+    let (inline, closures) = (balls.len() + leaves.len(), fs.len() + repeats.len());
+    // One child that is a closure: the node is that closure (op with ±∞ leaves it as is).
+    if inline == 0 && fs.len() == 1 && repeats.is_empty() {
+        return fs.pop().expect("one child");
+    }
+    // One or two children: no loop (a loop over closures kept the result in memory: Part 4's
+    // intersection of a box and a scaled sphere took 33 ns an evaluation so, 22 without).
+    if (1..=2).contains(&(inline + closures)) {
+        let mut kids = balls
+            .into_iter()
+            .map(Child::Balls)
+            .chain(leaves.into_iter().map(Child::Leaf))
+            .chain(fs.into_iter().map(Child::Closure));
+        let a = kids.next().expect("a child");
+        return match (kids.next(), repeats.pop()) {
+            (Some(b), _) => Box::new(move |p| op(a.eval(p), b.eval(p))),
+            (None, Some(r)) => Box::new(move |p| {
+                let d = a.eval(p);
+                d.min(r.eval_below(p, d))
+            }),
+            (None, None) => Box::new(move |p| a.eval(p)),
+        };
     }
     // ±∞ is what op leaves any distance as.
     let start = T::splat(if UNION { f64::INFINITY } else { f64::NEG_INFINITY });
@@ -229,42 +248,8 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
         for f in &fs {
             d = op(d, f(p));
         }
-        d
-    })
-}
-
-/// Repetition, exact: the child fits inside its cell (checked when the node was built), so for
-/// every point of the child the nearest copy lies in the point's own cell or in the neighbouring
-/// cell on the near side, axis by axis. The minimum over those 2^k cells (k repeated axes) is the
-/// minimum over all copies: continuous, 1-Lipschitz, and exact where the child is.
-///
-/// A neighbouring copy is evaluated only where it could be nearer than the copies so far on some
-/// lane: outside its prune box the child is at least κ times the distance to the box (the union
-/// hierarchy's test), and where that is at least the minimum so far on every lane, the copy
-/// cannot lower it. Exact: the minimum is the one every copy gives.
-fn repeat<T: Real>(child: &Sdf, period: DVec3) -> Eval<T> {
-    let f = node::<T>(child);
-    let axes: Vec<(usize, T)> = (0..3).filter(|&a| period[a] > 0.0).map(|a| (a, T::splat(period[a]))).collect();
-    let prune = prune_box(child)
-        .map(|b| (V3::<T>::splat(b.aabb.center()), V3::<T>::splat(b.aabb.half_extents()), T::splat(b.kappa)));
-    Box::new(move |p| {
-        let q = repeat_point(*p, period);
-        let mut d = f(&q);
-        for combo in 1..(1usize << axes.len()) {
-            let mut n = q;
-            for (bit, &(a, per)) in axes.iter().enumerate() {
-                if combo & (1 << bit) != 0 {
-                    let qa = q.get(a);
-                    n = n.with(a, qa - per * qa.sign_nonzero());
-                }
-            }
-            if let Some((c, h, kappa)) = &prune {
-                let lb = *kappa * box_distance(n - *c, *h).max(T::zero());
-                if !T::any(lb.lt(d) | lb.le(T::zero())) {
-                    continue;
-                }
-            }
-            d = d.min(f(&n));
+        for r in &repeats {
+            d = d.min(r.eval_below(p, d));
         }
         d
     })
@@ -309,46 +294,5 @@ pub(crate) fn point_map<T: Real>(s: &Sdf) -> PointMap<T> {
             Box::new(move |p| bend_point(*p, k).0)
         }
         _ => Box::new(|p| *p),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
-    use crate::sdf::{box3, cylinder};
-
-    /// A repetition that skips the neighbouring copies its bound rules out gives the bits of the
-    /// minimum over every copy the child's own closure gives.
-    fn skipped_copies_change_nothing<T: Real>() {
-        let studs = cylinder(0.08, 0.03).and_then(|c| c.translate(DVec3::new(0.05, 0.0, -0.03)));
-        let bar = box3(DVec3::new(0.1, 0.3, 0.2)).and_then(|b| b.rotate_z(0.3));
-        for (child, period) in [(studs, DVec3::new(0.5, 0.0, 0.5)), (bar, DVec3::new(0.9, 1.0, 0.5))] {
-            let child = child.expect("valid");
-            let repeated = repeat::<T>(&child, period);
-            let own = node::<T>(&child);
-            let axes: Vec<usize> = (0..3).filter(|&a| period[a] > 0.0).collect();
-            for i in 0..3000 {
-                let a = i as f64 * 0.618;
-                let p = DVec3::new(3.0 * a.sin(), (i % 23) as f64 * 0.05 - 0.3, 2.5 * (1.3 * a).cos());
-                let q = repeat_point(V3::<T>::splat(p), period);
-                let mut want = own(&q);
-                for combo in 1..(1usize << axes.len()) {
-                    let mut n = q;
-                    for (bit, &a) in axes.iter().enumerate() {
-                        if combo & (1 << bit) != 0 {
-                            n = n.with(a, q.get(a) - T::splat(period[a]) * q.get(a).sign_nonzero());
-                        }
-                    }
-                    want = want.min(own(&n));
-                }
-                assert_same_bits(repeated(&V3::<T>::splat(p)), want, "repetition", p);
-            }
-        }
-    }
-
-    #[test]
-    fn repetition_skips_only_copies_that_cannot_be_nearer() {
-        for_every_lane_type!(skipped_copies_change_nothing);
     }
 }

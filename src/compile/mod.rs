@@ -6,6 +6,7 @@ mod balls;
 mod distance;
 mod inline;
 mod material;
+mod repeat;
 mod rigid;
 #[cfg(test)]
 mod same_bits;

@@ -6,6 +6,38 @@ use super::distance::{Eval, node};
 use crate::lanes::{Real, V3};
 use crate::sdf::{PruneBox, Sdf, box_distance, prune_box};
 
+/// A child's prune box in the lane type: where κ·dist(p, box) is at least the running minimum
+/// on every lane (and p is outside the box), the child cannot lower it.
+pub(super) struct PruneBound<T: Real> {
+    c: V3<T>,
+    h: V3<T>,
+    kappa: T,
+}
+
+impl<T: Real> PruneBound<T> {
+    /// The prune box of `s`, where it has one.
+    pub fn of(s: &Sdf) -> Option<Self> {
+        prune_box(s).map(|b| PruneBound {
+            c: V3::splat(b.aabb.center()),
+            h: V3::splat(b.aabb.half_extents()),
+            kappa: T::splat(b.kappa),
+        })
+    }
+
+    /// Whether the child may be below `d` at `p` on some lane.
+    #[inline(always)]
+    pub fn may_lower(&self, p: &V3<T>, d: T) -> bool {
+        let lb = self.kappa * box_distance(*p - self.c, self.h).max(T::zero());
+        T::any(lb.lt(d) | lb.le(T::zero()))
+    }
+
+    /// `c`, `h`, κ: the box's centre and half extents, and the factor.
+    #[inline(always)]
+    pub fn parts(&self) -> (&V3<T>, &V3<T>, T) {
+        (&self.c, &self.h, self.kappa)
+    }
+}
+
 /// Below this many boxed children a flat loop is cheaper than the hierarchy.
 const MIN_CHILDREN: usize = 12;
 /// Children per leaf.
