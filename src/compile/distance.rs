@@ -4,6 +4,7 @@ use super::balls::fuse_balls;
 use super::inline::{Child, inline_leaf};
 use super::repeat::Repeated;
 use super::rigid::rigid;
+use super::union::PruneBound;
 use crate::lanes::{Real, V3};
 use crate::sdf::{
     Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, scaled_primitive, smooth_max,
@@ -196,12 +197,16 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     // Primitive children are evaluated in this closure, the others through their own; a
     // union's repetitions last, each under the minimum so far (see `Repeated::eval_below`).
     let (mut leaves, mut fs, mut repeats) = (Vec::new(), Vec::new(), Vec::new());
+    let mut fs_bounds = Vec::new();
     for c in rest {
         match inline_leaf::<T>(c) {
             Some(leaf) => leaves.push(leaf),
             None if UNION => match Repeated::of(c) {
                 Some(r) => repeats.push(r),
-                None => fs.push(node::<T>(c)),
+                None => {
+                    fs_bounds.push(PruneBound::of(c));
+                    fs.push(node::<T>(c));
+                }
             },
             None => fs.push(node::<T>(c)),
         }
@@ -210,6 +215,7 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     if balls.len() + leaves.len() + fs.len() == 0
         && let Some(r) = repeats.pop()
     {
+        fs_bounds.push(None);
         fs.push(Box::new(move |p| r.eval(p)));
     }
     let (inline, closures) = (balls.len() + leaves.len(), fs.len() + repeats.len());
@@ -235,6 +241,15 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
             (None, None) => Box::new(move |p| a.eval(p)),
         };
     }
+    // A union of three or more evaluates its closures with a prune box after the others, each
+    // only where its box does not rule it out on every lane (Part 6's two-child union kept its
+    // closure unboxed: the test cost it 10 %).
+    let (fs, boxed): (Vec<_>, Vec<_>) = if UNION {
+        let (plain, boxed): (Vec<_>, Vec<_>) = fs.into_iter().zip(fs_bounds).partition(|(_, b)| b.is_none());
+        (plain.into_iter().map(|(f, _)| f).collect(), boxed.into_iter().filter_map(|(f, b)| Some((f, b?))).collect())
+    } else {
+        (fs, Vec::new())
+    };
     // ±∞ is what op leaves any distance as.
     let start = T::splat(if UNION { f64::INFINITY } else { f64::NEG_INFINITY });
     Box::new(move |p| {
@@ -247,6 +262,11 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
         }
         for f in &fs {
             d = op(d, f(p));
+        }
+        for (f, bound) in &boxed {
+            if bound.may_lower(p, d) {
+                d = d.min(f(p));
+            }
         }
         for r in &repeats {
             d = d.min(r.eval_below(p, d));

@@ -1,6 +1,8 @@
 //! Unions of many shapes: a bounding-volume hierarchy over the children's prune boxes. A subtree
 //! is skipped when, on every lane, κ·dist(p, box) is at least the running minimum (and p is
-//! outside the box), which cannot change the result: the union stays exact, only cheaper.
+//! outside the box), which cannot change the result: the union stays exact, only cheaper. The
+//! same test ([`PruneBound`]) skips the boxed closures of smaller unions and the copies of a
+//! repetition.
 
 use super::distance::{Eval, node};
 use crate::lanes::{Real, V3};
@@ -136,4 +138,50 @@ pub(super) fn union<T: Real>(children: &[Sdf]) -> Option<Eval<T>> {
         bvh.visit(p, bvh.bound(p), &mut d);
         d
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
+    use crate::compile::{Eval, compile};
+    use crate::lanes::{Real, V3};
+    use crate::sdf::{Sdf, box3, plane, simplify, sphere, torus};
+    use glam::DVec3;
+
+    /// A small union of closures, some with a prune box (skipped where it rules them out), some
+    /// without (a twist, a plane's), and an inline leaf: the bits of the minimum of their own
+    /// closures, at points near each and far from all.
+    fn skipped_closures_change_nothing<T: Real>() {
+        let v = DVec3::new;
+        let blob = sphere(0.4).and_then(|a| a.smooth_union(&sphere(0.3)?.translate(v(0.4, 0.1, 0.0))?, 0.2));
+        let carved = box3(v(0.3, 0.3, 0.3)).map(|b| b.difference(&sphere(0.35).expect("valid")));
+        let twisted = box3(v(0.2, 0.5, 0.2)).and_then(|b| b.twist(1.3)).and_then(|b| b.translate(v(-0.8, 0.0, 0.3)));
+        let ground = plane(DVec3::Y, 0.9).map(|g| g.union(&torus(0.5, 0.1).expect("valid")));
+        let ball = sphere(0.2).and_then(|s| s.translate(v(0.0, 0.0, -1.0)));
+        let children: Vec<Sdf> = [
+            blob.and_then(|b| b.translate(v(1.0, 0.0, 0.0))),
+            carved.and_then(|c| c.translate(v(0.0, 0.8, 0.0))),
+            twisted,
+            ground,
+            ball,
+        ]
+        .into_iter()
+        .map(|c| simplify(&c.expect("valid")))
+        .collect();
+        let union = compile::<T>(&simplify(&Sdf::union_all(&children).expect("non-empty")));
+        let own: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();
+        for i in 0..3000 {
+            let a = i as f64 * 0.618;
+            let r = 0.2 + (i % 29) as f64 * 0.1;
+            let p = DVec3::new(r * a.sin(), (i % 13) as f64 * 0.2 - 1.2, r * (1.7 * a).cos());
+            let q = V3::<T>::splat(p);
+            let want = own.iter().map(|f| f(&q)).reduce(|a, b| a.min(b)).expect("non-empty");
+            assert_same_bits(union(&q), want, "union", p);
+        }
+    }
+
+    #[test]
+    fn a_small_union_skips_only_closures_that_cannot_be_nearer() {
+        for_every_lane_type!(skipped_closures_change_nothing);
+    }
 }
