@@ -80,10 +80,12 @@ fn special_values_stay_in_their_lane() {
                 let got = d.lane(i);
                 if i == 3 {
                     // A non-finite input may come out NaN or infinite depending on which children a
-                    // union skipped; a finite answer must agree.
+                    // union skipped (a packet skips a child only where every lane can, so the
+                    // scalar closure may skip one the packet evaluates); a finite answer must agree.
                     let want = scalar_special as f64;
-                    let agree =
-                        (!got.is_finite() && !want.is_finite()) || (got - want).abs() <= 1e-3 * (1.0 + want.abs());
+                    let input_finite = special.is_finite();
+                    let agree = (!got.is_finite() && (!want.is_finite() || !input_finite))
+                        || (got - want).abs() <= 1e-3 * (1.0 + want.abs());
                     assert!(agree, "{name} at {special:?}: simd {got}, scalar {want}");
                 } else {
                     let want = scalar(&V3::from_lanes(|_| p)) as f64;
