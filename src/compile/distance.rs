@@ -263,16 +263,49 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
         for f in &fs {
             d = op(d, f(p));
         }
-        for (f, bound) in &boxed {
-            if bound.may_lower(p, d) {
-                d = d.min(f(p));
-            }
+        if !boxed.is_empty() {
+            d = nearest_first(&boxed, p, d);
         }
         for r in &repeats {
             d = d.min(r.eval_below(p, d));
         }
         d
     })
+}
+
+/// Most boxed closures a small union orders by distance; further ones follow in their order.
+const ORDERED: usize = 8;
+
+/// The minimum of `d` and the `boxed` closures at `p`, visited nearest box first (on the first
+/// lane), each only where its box does not rule it out on every lane: a near child lowers the
+/// minimum that the farther ones are then tested against.
+#[inline(always)]
+fn nearest_first<T: Real>(boxed: &[(Eval<T>, PruneBound<T>)], p: &V3<T>, mut d: T) -> T {
+    let n = boxed.len().min(ORDERED);
+    let mut lbs = [T::zero(); ORDERED];
+    let mut order = [0usize; ORDERED];
+    for (i, (_, bound)) in boxed[..n].iter().enumerate() {
+        lbs[i] = bound.lower(p);
+        // Insertion by the first lane's bound.
+        let key = lbs[i].lane(0);
+        let mut j = i;
+        while j > 0 && lbs[order[j - 1]].lane(0) > key {
+            order[j] = order[j - 1];
+            j -= 1;
+        }
+        order[j] = i;
+    }
+    for &i in &order[..n] {
+        if T::any(lbs[i].lt(d) | lbs[i].le(T::zero())) {
+            d = d.min((boxed[i].0)(p));
+        }
+    }
+    for (f, bound) in &boxed[n..] {
+        if bound.may_lower(p, d) {
+            d = d.min(f(p));
+        }
+    }
+    d
 }
 
 /// A compiled map from a point to the point a node evaluates its child at.

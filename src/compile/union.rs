@@ -26,10 +26,16 @@ impl<T: Real> PruneBound<T> {
         })
     }
 
+    /// The child's lower bound at `p` outside the box (0 inside).
+    #[inline(always)]
+    pub fn lower(&self, p: &V3<T>) -> T {
+        self.kappa * box_distance(*p - self.c, self.h).max(T::zero())
+    }
+
     /// Whether the child may be below `d` at `p` on some lane.
     #[inline(always)]
     pub fn may_lower(&self, p: &V3<T>, d: T) -> bool {
-        let lb = self.kappa * box_distance(*p - self.c, self.h).max(T::zero());
+        let lb = self.lower(p);
         T::any(lb.lt(d) | lb.le(T::zero()))
     }
 

@@ -2,6 +2,7 @@
 //! outside B. A union can then skip a child whose κ·dist(p, B) is already at least the running
 //! minimum: the result is bit-for-bit the same as evaluating it, only cheaper.
 
+use super::domain::WarpRing;
 use super::{Aabb, Blend, Node, Primitive, Sdf};
 use glam::DVec3;
 
@@ -84,7 +85,66 @@ pub fn prune_box(s: &Sdf) -> Option<PruneBox> {
         Node::Round { child, r } => prune_box(child)?.grown(*r),
         Node::Shell { child, thickness } => prune_box(child)?.grown(*thickness),
         Node::Material { child, .. } => prune_box(child)?,
-        Node::Repeat { .. } | Node::Twist { .. } | Node::Bend { .. } => return None,
+        Node::Twist { child, .. } => warp_box(WarpRing::of(child, (0, 2), 1)?, (0, 2), 1)?,
+        Node::Bend { child, .. } => warp_box(WarpRing::of(child, (0, 1), 2)?, (0, 1), 2)?,
+        Node::Repeat { .. } => return None,
     };
     (b.aabb.is_finite() && !b.aabb.is_empty() && b.kappa > 0.0).then_some(b)
+}
+
+/// The prune box of a warp about `axis` (rotating the plane of `radial`) whose ring is `ring`: a
+/// warp's distance is at least its ring's (the compiled warp takes the larger of the two), and
+/// the ring's is at least the distance to the box around it, the radial axes to the ring's outer
+/// radius and the axis to its height, both cut to the shell's outer radius (a box around the
+/// disc of a radius is nearer every point than the disc). `None` where the ring is unbounded.
+fn warp_box(ring: WarpRing, radial: (usize, usize), axis: usize) -> Option<PruneBox> {
+    let outer = ring.shell.0 + ring.shell.1;
+    let rho = (ring.centre.0 + ring.half.0).min(outer);
+    let (lo, hi) = ((ring.centre.1 - ring.half.1).max(-outer), (ring.centre.1 + ring.half.1).min(outer));
+    let (mut min, mut max) = (DVec3::splat(-outer), DVec3::splat(outer));
+    for a in [radial.0, radial.1] {
+        (min[a], max[a]) = (-rho, rho);
+    }
+    (min[axis], max[axis]) = (lo, hi);
+    let aabb = Aabb { min, max };
+    // The ring marks an unbounded side with 1e30.
+    let bounded = min.abs().max(max.abs()).max_element() < 1e29;
+    (bounded && !aabb.is_empty()).then_some(PruneBox { aabb, kappa: 1.0 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::compile;
+    use crate::lanes::V3;
+    use crate::sdf::{box3, simplify, torus};
+
+    /// Outside its prune box a warp is at least κ times the distance to the box, at points all
+    /// around it (the warps of boxes and a torus, moved off their axis or not).
+    #[test]
+    fn warps_are_outside_their_prune_box_by_its_distance() {
+        let v = DVec3::new;
+        let shapes = [
+            box3(v(0.35, 0.8, 0.35)).and_then(|b| b.twist(1.4)),
+            box3(v(0.3, 0.5, 0.1)).and_then(|b| b.translate(v(0.4, 0.2, 0.0))).and_then(|b| b.twist(-2.0)),
+            box3(v(0.9, 0.08, 0.08)).and_then(|b| b.bend(0.6)),
+            torus(0.5, 0.1).and_then(|t| t.translate(v(0.0, 0.3, 0.2))).and_then(|t| t.bend(1.1)),
+        ];
+        for shape in shapes {
+            let shape = simplify(&shape.expect("valid"));
+            let b = prune_box(&shape).expect("a warp of a bounded shape has a prune box");
+            let f = compile::<f64>(&shape);
+            for i in 0..20_000 {
+                let a = i as f64 * 0.618_033;
+                let r = 0.05 + (i % 37) as f64 * 0.08;
+                let p = v(r * (3.1 * a).sin(), (i % 41) as f64 * 0.1 - 2.0, r * (1.7 * a).cos());
+                let outside = ((p - b.aabb.center()).abs() - b.aabb.half_extents()).max(DVec3::ZERO).length();
+                if outside <= 0.0 {
+                    continue;
+                }
+                let d = f(&V3::<f64>::splat(p));
+                assert!(d >= b.kappa * outside - 1e-9, "{p}: distance {d} below the box's {outside}");
+            }
+        }
+    }
 }
