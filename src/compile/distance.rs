@@ -223,6 +223,18 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
     if inline == 0 && fs.len() == 1 && repeats.is_empty() {
         return fs.pop().expect("one child");
     }
+    // A union of two closures (what per-tile pruning leaves of a scene's objects): the nearer
+    // box first, the other only where its box does not rule it out. Where one child is inline
+    // the test stays out (Part 6's balls and nut: the nut's test cost its frame 10 %).
+    if UNION
+        && inline == 0
+        && fs.len() == 2
+        && repeats.is_empty()
+        && fs_bounds.iter().any(Option::is_some)
+        && let (Some(g), Some(f), Some(gb), Some(fb)) = (fs.pop(), fs.pop(), fs_bounds.pop(), fs_bounds.pop())
+    {
+        return closure_pair((f, fb), (g, gb));
+    }
     // One or two children: no loop (a loop over closures kept the result in memory: Part 4's
     // intersection of a box and a scaled sphere took 33 ns an evaluation so, 22 without).
     if (1..=2).contains(&(inline + closures)) {
@@ -271,6 +283,25 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
         }
         d
     })
+}
+
+/// The union of two closures, at least one with a prune box: the one without first (it gives
+/// the other its ceiling), else the nearer box on the first lane; the second only where its box
+/// does not rule it out on every lane.
+fn closure_pair<T: Real>(a: (Eval<T>, Option<PruneBound<T>>), b: (Eval<T>, Option<PruneBound<T>>)) -> Eval<T> {
+    match (a, b) {
+        ((f, None), (g, Some(bound))) | ((g, Some(bound)), (f, None)) => Box::new(move |p| {
+            let d = f(p);
+            if bound.may_lower(p, d) { d.min(g(p)) } else { d }
+        }),
+        ((f, Some(fb)), (g, Some(gb))) => Box::new(move |p| {
+            let (lf, lg) = (fb.lower(p), gb.lower(p));
+            let (first, second, l2) = if lf.lane(0) <= lg.lane(0) { (&f, &g, lg) } else { (&g, &f, lf) };
+            let d = first(p);
+            if T::any(l2.lt(d) | l2.le(T::zero())) { d.min(second(p)) } else { d }
+        }),
+        ((f, None), (g, None)) => Box::new(move |p| f(p).min(g(p))),
+    }
 }
 
 /// Most boxed closures a small union orders by distance; further ones follow in their order.

@@ -155,7 +155,7 @@ mod tests {
     use glam::DVec3;
 
     /// A small union of closures, some with a prune box (skipped where it rules them out), some
-    /// without (a twist, a plane's), and an inline leaf: the bits of the minimum of their own
+    /// without (a plane's), and an inline leaf, and unions of two of the closures: the bits of the minimum of their own
     /// closures, at points near each and far from all.
     fn skipped_closures_change_nothing<T: Real>() {
         let v = DVec3::new;
@@ -164,25 +164,40 @@ mod tests {
         let twisted = box3(v(0.2, 0.5, 0.2)).and_then(|b| b.twist(1.3)).and_then(|b| b.translate(v(-0.8, 0.0, 0.3)));
         let ground = plane(DVec3::Y, 0.9).map(|g| g.union(&torus(0.5, 0.1).expect("valid")));
         let ball = sphere(0.2).and_then(|s| s.translate(v(0.0, 0.0, -1.0)));
+        // Far below the others, unbounded (no prune box) and not a union (which would flatten):
+        // where it is the nearest, a boxed closure beside it can be ruled out.
+        let low = plane(DVec3::Y, -2.0).and_then(|g| g.smooth_union(&torus(0.5, 0.1)?, 0.1));
         let children: Vec<Sdf> = [
             blob.and_then(|b| b.translate(v(1.0, 0.0, 0.0))),
             carved.and_then(|c| c.translate(v(0.0, 0.8, 0.0))),
             twisted,
             ground,
             ball,
+            low,
         ]
         .into_iter()
         .map(|c| simplify(&c.expect("valid")))
         .collect();
-        let union = compile::<T>(&simplify(&Sdf::union_all(&children).expect("non-empty")));
-        let own: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();
-        for i in 0..3000 {
-            let a = i as f64 * 0.618;
-            let r = 0.2 + (i % 29) as f64 * 0.1;
-            let p = DVec3::new(r * a.sin(), (i % 13) as f64 * 0.2 - 1.2, r * (1.7 * a).cos());
-            let q = V3::<T>::splat(p);
-            let want = own.iter().map(|f| f(&q)).reduce(|a, b| a.min(b)).expect("non-empty");
-            assert_same_bits(union(&q), want, "union", p);
+        // The whole union (its loop), and pairs of closures: both boxed, one boxed, neither.
+        let sets =
+            [vec![0, 1, 2, 3, 4], vec![0, 1], vec![1, 0], vec![3, 0], vec![1, 3], vec![5, 0], vec![2, 5], vec![3, 3]];
+        for set in sets {
+            let picked: Vec<Sdf> = set.iter().map(|&i| children[i].clone()).collect();
+            let union = compile::<T>(&simplify(&Sdf::union_all(&picked).expect("non-empty")));
+            let own: Vec<Eval<T>> = picked.iter().map(compile::<T>).collect();
+            // A spiral around the children, and a grid through them and below.
+            let spiral = (0..3000).map(|i| {
+                let (a, r) = (i as f64 * 0.618, 0.2 + (i % 29) as f64 * 0.1);
+                DVec3::new(r * a.sin(), (i % 13) as f64 * 0.2 - 1.2, r * (1.7 * a).cos())
+            });
+            let grid = (0..4000).map(|i| {
+                DVec3::new((i % 50) as f64 * 0.1 - 2.0, (i / 50 % 40) as f64 * 0.1 - 2.5, 0.3 * (i / 2000) as f64)
+            });
+            for p in spiral.chain(grid) {
+                let q = V3::<T>::splat(p);
+                let want = own.iter().map(|f| f(&q)).reduce(|a, b| a.min(b)).expect("non-empty");
+                assert_same_bits(union(&q), want, "union", p);
+            }
         }
     }
 
