@@ -68,8 +68,8 @@ impl<T: Real> Balls<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
-    use crate::compile::{Eval, compile};
+    use crate::compile::compile;
+    use crate::compile::same_bits::{assert_union_is_minimum, for_every_lane_type};
     use crate::sdf::{box3, sphere};
 
     /// Equal spheres fused, the odd one and the box left alone.
@@ -98,14 +98,11 @@ mod tests {
     fn same_bits<T: Real>() {
         let children = scene();
         let union = compile::<T>(&Sdf::union_all(&children).expect("non-empty"));
-        let one_by_one: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();
-        for i in 0..2000 {
+        let points = (0..2000).map(|i| {
             let a = i as f64 * 0.618;
-            let p = DVec3::new(2.0 * a.sin(), (i % 17) as f64 * 0.2 - 1.6, 1.5 * (1.7 * a).cos());
-            let v = V3::<T>::splat(p);
-            let want = one_by_one.iter().map(|f| f(&v)).reduce(|a, b| a.min(b)).expect("non-empty");
-            assert_same_bits(union(&v), want, "fused union", p);
-        }
+            DVec3::new(2.0 * a.sin(), (i % 17) as f64 * 0.2 - 1.6, 1.5 * (1.7 * a).cos())
+        });
+        assert_union_is_minimum(&union, &children, points, "fused union");
     }
 
     #[test]

@@ -119,9 +119,9 @@ impl<T: Real> Repeated<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::compile::compile;
     use crate::compile::distance::node;
-    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
-    use crate::compile::{Eval, compile};
+    use crate::compile::same_bits::{assert_same_bits, assert_union_is_minimum, for_every_lane_type};
     use crate::sdf::{box3, cylinder, plane};
 
     /// Test points around the cells of both repetitions, the lane type's.
@@ -183,12 +183,7 @@ mod tests {
         let post = box3(DVec3::new(0.2, 0.6, 0.2)).and_then(|b| b.translate(DVec3::new(0.3, 0.0, 0.4))).expect("valid");
         for children in [vec![flat.clone(), studs.clone()], vec![studs.clone(), flat, post], vec![rods, studs]] {
             let union = compile::<T>(&crate::sdf::simplify(&Sdf::union_all(&children).expect("non-empty")));
-            let own: Vec<Eval<T>> = children.iter().map(compile::<T>).collect();
-            for p in points() {
-                let v = V3::<T>::splat(p);
-                let want = own.iter().map(|f| f(&v)).reduce(|a, b| a.min(b)).expect("non-empty");
-                assert_same_bits(union(&v), want, "union with repetitions", p);
-            }
+            assert_union_is_minimum(&union, &children, points(), "union with repetitions");
         }
     }
 

@@ -148,9 +148,9 @@ pub(super) fn union<T: Real>(children: &[Sdf]) -> Option<Eval<T>> {
 
 #[cfg(test)]
 mod tests {
-    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
-    use crate::compile::{Eval, compile};
-    use crate::lanes::{Real, V3};
+    use crate::compile::compile;
+    use crate::compile::same_bits::{assert_union_is_minimum, for_every_lane_type};
+    use crate::lanes::Real;
     use crate::sdf::{Sdf, box3, plane, simplify, sphere, torus};
     use glam::DVec3;
 
@@ -184,7 +184,6 @@ mod tests {
         for set in sets {
             let picked: Vec<Sdf> = set.iter().map(|&i| children[i].clone()).collect();
             let union = compile::<T>(&simplify(&Sdf::union_all(&picked).expect("non-empty")));
-            let own: Vec<Eval<T>> = picked.iter().map(compile::<T>).collect();
             // A spiral around the children, and a grid through them and below.
             let spiral = (0..3000).map(|i| {
                 let (a, r) = (i as f64 * 0.618, 0.2 + (i % 29) as f64 * 0.1);
@@ -193,11 +192,7 @@ mod tests {
             let grid = (0..4000).map(|i| {
                 DVec3::new((i % 50) as f64 * 0.1 - 2.0, (i / 50 % 40) as f64 * 0.1 - 2.5, 0.3 * (i / 2000) as f64)
             });
-            for p in spiral.chain(grid) {
-                let q = V3::<T>::splat(p);
-                let want = own.iter().map(|f| f(&q)).reduce(|a, b| a.min(b)).expect("non-empty");
-                assert_same_bits(union(&q), want, "union", p);
-            }
+            assert_union_is_minimum(&union, &picked, spiral.chain(grid), "union");
         }
     }
 
