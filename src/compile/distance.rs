@@ -4,7 +4,7 @@ use super::balls::fuse_balls;
 use super::inline::{Child, inline_leaf};
 use super::repeat::Repeated;
 use super::rigid::rigid;
-use super::union::PruneBound;
+use super::union::{PruneBound, closure_pair, nearest_first};
 use crate::lanes::{Real, V3};
 use crate::sdf::{
     Blend, Leaf, Node, Primitive, Sdf, WarpRing, bend_point, box_distance, repeat_point, scaled_primitive, smooth_max,
@@ -254,8 +254,7 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
         };
     }
     // A union of three or more evaluates its closures with a prune box after the others, each
-    // only where its box does not rule it out on every lane (Part 6's two-child union kept its
-    // closure unboxed: the test cost it 10 %).
+    // only where its box does not rule it out on every lane.
     let (fs, boxed): (Vec<_>, Vec<_>) = if UNION {
         let (plain, boxed): (Vec<_>, Vec<_>) = fs.into_iter().zip(fs_bounds).partition(|(_, b)| b.is_none());
         (plain.into_iter().map(|(f, _)| f).collect(), boxed.into_iter().filter_map(|(f, b)| Some((f, b?))).collect())
@@ -283,60 +282,6 @@ fn nary<T: Real, const UNION: bool>(children: &[Sdf]) -> Eval<T> {
         }
         d
     })
-}
-
-/// The union of two closures, at least one with a prune box: the one without first (it gives
-/// the other its ceiling), else the nearer box on the first lane; the second only where its box
-/// does not rule it out on every lane.
-fn closure_pair<T: Real>(a: (Eval<T>, Option<PruneBound<T>>), b: (Eval<T>, Option<PruneBound<T>>)) -> Eval<T> {
-    match (a, b) {
-        ((f, None), (g, Some(bound))) | ((g, Some(bound)), (f, None)) => Box::new(move |p| {
-            let d = f(p);
-            if bound.may_lower(p, d) { d.min(g(p)) } else { d }
-        }),
-        ((f, Some(fb)), (g, Some(gb))) => Box::new(move |p| {
-            let (lf, lg) = (fb.lower(p), gb.lower(p));
-            let (first, second, l2) = if lf.lane(0) <= lg.lane(0) { (&f, &g, lg) } else { (&g, &f, lf) };
-            let d = first(p);
-            if T::any(l2.lt(d) | l2.le(T::zero())) { d.min(second(p)) } else { d }
-        }),
-        ((f, None), (g, None)) => Box::new(move |p| f(p).min(g(p))),
-    }
-}
-
-/// Most boxed closures a small union orders by distance; further ones follow in their order.
-const ORDERED: usize = 8;
-
-/// The minimum of `d` and the `boxed` closures at `p`, visited nearest box first (on the first
-/// lane), each only where its box does not rule it out on every lane: a near child lowers the
-/// minimum that the farther ones are then tested against.
-#[inline(always)]
-fn nearest_first<T: Real>(boxed: &[(Eval<T>, PruneBound<T>)], p: &V3<T>, mut d: T) -> T {
-    let n = boxed.len().min(ORDERED);
-    let mut lbs = [T::zero(); ORDERED];
-    let mut order = [0usize; ORDERED];
-    for (i, (_, bound)) in boxed[..n].iter().enumerate() {
-        lbs[i] = bound.lower(p);
-        // Insertion by the first lane's bound.
-        let key = lbs[i].lane(0);
-        let mut j = i;
-        while j > 0 && lbs[order[j - 1]].lane(0) > key {
-            order[j] = order[j - 1];
-            j -= 1;
-        }
-        order[j] = i;
-    }
-    for &i in &order[..n] {
-        if T::any(lbs[i].lt(d) | lbs[i].le(T::zero())) {
-            d = d.min((boxed[i].0)(p));
-        }
-    }
-    for (f, bound) in &boxed[n..] {
-        if bound.may_lower(p, d) {
-            d = d.min(f(p));
-        }
-    }
-    d
 }
 
 /// A compiled map from a point to the point a node evaluates its child at.

@@ -1,8 +1,8 @@
 //! Unions of many shapes: a bounding-volume hierarchy over the children's prune boxes. A subtree
 //! is skipped when, on every lane, κ·dist(p, box) is at least the running minimum (and p is
 //! outside the box), which cannot change the result: the union stays exact, only cheaper. The
-//! same test ([`PruneBound`]) skips the boxed closures of smaller unions and the copies of a
-//! repetition.
+//! same test ([`PruneBound`]) skips the boxed closures of smaller unions (nearest box first, and
+//! [`closure_pair`] for two) and the copies of a repetition.
 
 use super::distance::{Eval, node};
 use crate::lanes::{Real, V3};
@@ -44,6 +44,63 @@ impl<T: Real> PruneBound<T> {
     pub fn parts(&self) -> (&V3<T>, &V3<T>, T) {
         (&self.c, &self.h, self.kappa)
     }
+}
+
+/// The union of two closures, at least one with a prune box: the one without first (it gives
+/// the other its ceiling), else the nearer box on the first lane; the second only where its box
+/// does not rule it out on every lane.
+pub(super) fn closure_pair<T: Real>(
+    a: (Eval<T>, Option<PruneBound<T>>),
+    b: (Eval<T>, Option<PruneBound<T>>),
+) -> Eval<T> {
+    match (a, b) {
+        ((f, None), (g, Some(bound))) | ((g, Some(bound)), (f, None)) => Box::new(move |p| {
+            let d = f(p);
+            if bound.may_lower(p, d) { d.min(g(p)) } else { d }
+        }),
+        ((f, Some(fb)), (g, Some(gb))) => Box::new(move |p| {
+            let (lf, lg) = (fb.lower(p), gb.lower(p));
+            let (first, second, l2) = if lf.lane(0) <= lg.lane(0) { (&f, &g, lg) } else { (&g, &f, lf) };
+            let d = first(p);
+            if T::any(l2.lt(d) | l2.le(T::zero())) { d.min(second(p)) } else { d }
+        }),
+        ((f, None), (g, None)) => Box::new(move |p| f(p).min(g(p))),
+    }
+}
+
+/// Most boxed closures a small union orders by distance; further ones follow in their order.
+const ORDERED: usize = 8;
+
+/// The minimum of `d` and the `boxed` closures at `p`, visited nearest box first (on the first
+/// lane), each only where its box does not rule it out on every lane: a near child lowers the
+/// minimum that the farther ones are then tested against.
+#[inline(always)]
+pub(super) fn nearest_first<T: Real>(boxed: &[(Eval<T>, PruneBound<T>)], p: &V3<T>, mut d: T) -> T {
+    let n = boxed.len().min(ORDERED);
+    let mut lbs = [T::zero(); ORDERED];
+    let mut order = [0usize; ORDERED];
+    for (i, (_, bound)) in boxed[..n].iter().enumerate() {
+        lbs[i] = bound.lower(p);
+        // Insertion by the first lane's bound.
+        let key = lbs[i].lane(0);
+        let mut j = i;
+        while j > 0 && lbs[order[j - 1]].lane(0) > key {
+            order[j] = order[j - 1];
+            j -= 1;
+        }
+        order[j] = i;
+    }
+    for &i in &order[..n] {
+        if T::any(lbs[i].lt(d) | lbs[i].le(T::zero())) {
+            d = d.min((boxed[i].0)(p));
+        }
+    }
+    for (f, bound) in &boxed[n..] {
+        if bound.may_lower(p, d) {
+            d = d.min(f(p));
+        }
+    }
+    d
 }
 
 /// Below this many boxed children a flat loop is cheaper than the hierarchy.
