@@ -93,19 +93,17 @@ pub fn prune_box(s: &Sdf) -> Option<PruneBox> {
 }
 
 /// The prune box of a warp about `axis` (rotating the plane of `radial`) whose ring is `ring`: a
-/// warp's distance is at least its ring's (the compiled warp takes the larger of the two), and
-/// the ring's is at least the distance to the box around it, the radial axes to the ring's outer
-/// radius and the axis to its height, both cut to the shell's outer radius (a box around the
-/// disc of a radius is nearer every point than the disc). `None` where the ring is unbounded.
+/// warp's distance is at least its ring's (the compiled warp takes the larger of the two), which
+/// is at least the distance to the ring itself, and so to the box whose radial axes reach the
+/// ring's outer radius and whose axis spans its height (a box around a disc is nearer every
+/// point than the disc). `None` where the ring is unbounded.
 fn warp_box(ring: WarpRing, radial: (usize, usize), axis: usize) -> Option<PruneBox> {
-    let outer = ring.shell.0 + ring.shell.1;
-    let rho = (ring.centre.0 + ring.half.0).min(outer);
-    let (lo, hi) = ((ring.centre.1 - ring.half.1).max(-outer), (ring.centre.1 + ring.half.1).min(outer));
-    let (mut min, mut max) = (DVec3::splat(-outer), DVec3::splat(outer));
+    let rho = ring.centre.0 + ring.half.0;
+    let (mut min, mut max) = (DVec3::ZERO, DVec3::ZERO);
     for a in [radial.0, radial.1] {
         (min[a], max[a]) = (-rho, rho);
     }
-    (min[axis], max[axis]) = (lo, hi);
+    (min[axis], max[axis]) = (ring.centre.1 - ring.half.1, ring.centre.1 + ring.half.1);
     let aabb = Aabb { min, max };
     // The ring marks an unbounded side with 1e30.
     let bounded = min.abs().max(max.abs()).max_element() < 1e29;
@@ -129,6 +127,7 @@ mod tests {
             box3(v(0.3, 0.5, 0.1)).and_then(|b| b.translate(v(0.4, 0.2, 0.0))).and_then(|b| b.twist(-2.0)),
             box3(v(0.9, 0.08, 0.08)).and_then(|b| b.bend(0.6)),
             torus(0.5, 0.1).and_then(|t| t.translate(v(0.0, 0.3, 0.2))).and_then(|t| t.bend(1.1)),
+            crate::sdf::sphere(0.4).and_then(|b| b.translate(v(0.3, 0.0, 0.5))).and_then(|b| b.bend(-1.5)),
         ];
         for shape in shapes {
             let shape = simplify(&shape.expect("valid"));
