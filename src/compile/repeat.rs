@@ -2,7 +2,7 @@
 //! than a copy can reach skips that copy, its own cell's included.
 
 use super::inline::Child;
-use super::union::PruneBound;
+use super::union::{PruneBound, may_be_below};
 use crate::lanes::{Real, V3};
 use crate::sdf::{Node, Sdf, repeat_point};
 use glam::{DMat3, DVec3};
@@ -21,7 +21,7 @@ use glam::{DMat3, DVec3};
 /// cannot lower it. The minimum is the one every copy gives.
 pub(super) struct Repeated<T: Real> {
     /// The child, inline where it is a primitive (one call fewer a copy).
-    child: Box<Child<T>>,
+    child: Child<T>,
     period: DVec3,
     /// The repeated axes and their periods.
     axes: Vec<(usize, T)>,
@@ -46,7 +46,7 @@ impl<T: Real> Repeated<T> {
     pub fn new(child: &Sdf, period: DVec3, offset: Option<DVec3>) -> Self {
         let axes = (0..3).filter(|&a| period[a] > 0.0).map(|a| (a, T::splat(period[a]))).collect();
         let prune = PruneBound::of(child);
-        Repeated { child: Box::new(Child::of(child)), period, axes, prune, offset: offset.map(V3::splat) }
+        Repeated { child: Child::of(child), period, axes, prune, offset: offset.map(V3::splat) }
     }
 
     /// The distance at `p`.
@@ -90,13 +90,12 @@ impl<T: Real> Repeated<T> {
         // least `d` on every lane, no copy can lower it (97 % of the showcase floor's calls),
         // for one test instead of one a copy.
         if let Some((c, h, kappa)) = self.prune.as_ref().map(PruneBound::parts) {
-            let zero = T::zero();
             let gaps = self.axes.iter().map(|&(a, per)| {
                 let qa = q.get(a);
                 (qa - per * qa.sign_nonzero() - c.get(a)).abs() - h.get(a)
             });
             let nearest = kappa * gaps.fold(T::splat(f64::INFINITY), |m, g| m.min(g));
-            if !T::any(nearest.lt(d) | nearest.le(zero)) {
+            if !may_be_below(nearest, d) {
                 return d;
             }
         }

@@ -16,14 +16,21 @@ pub(super) struct PruneBound<T: Real> {
     kappa: T,
 }
 
+/// Whether a child whose lower bound is `lb` (0 inside its box) may be below `d` on some lane.
+#[inline(always)]
+pub(super) fn may_be_below<T: Real>(lb: T, d: T) -> bool {
+    T::any(lb.lt(d) | lb.le(T::zero()))
+}
+
 impl<T: Real> PruneBound<T> {
     /// The prune box of `s`, where it has one.
     pub fn of(s: &Sdf) -> Option<Self> {
-        prune_box(s).map(|b| PruneBound {
-            c: V3::splat(b.aabb.center()),
-            h: V3::splat(b.aabb.half_extents()),
-            kappa: T::splat(b.kappa),
-        })
+        prune_box(s).map(|b| PruneBound::new(&b))
+    }
+
+    /// `b` in the lane type.
+    fn new(b: &PruneBox) -> Self {
+        PruneBound { c: V3::splat(b.aabb.center()), h: V3::splat(b.aabb.half_extents()), kappa: T::splat(b.kappa) }
     }
 
     /// The child's lower bound at `p` outside the box (0 inside).
@@ -35,8 +42,7 @@ impl<T: Real> PruneBound<T> {
     /// Whether the child may be below `d` at `p` on some lane.
     #[inline(always)]
     pub fn may_lower(&self, p: &V3<T>, d: T) -> bool {
-        let lb = self.lower(p);
-        T::any(lb.lt(d) | lb.le(T::zero()))
+        may_be_below(self.lower(p), d)
     }
 
     /// `c`, `h`, κ: the box's centre and half extents, and the factor.
@@ -62,7 +68,7 @@ pub(super) fn closure_pair<T: Real>(
             let (lf, lg) = (fb.lower(p), gb.lower(p));
             let (first, second, l2) = if lf.lane(0) <= lg.lane(0) { (&f, &g, lg) } else { (&g, &f, lf) };
             let d = first(p);
-            if T::any(l2.lt(d) | l2.le(T::zero())) { d.min(second(p)) } else { d }
+            if may_be_below(l2, d) { d.min(second(p)) } else { d }
         }),
         ((f, None), (g, None)) => Box::new(move |p| f(p).min(g(p))),
     }
@@ -78,20 +84,21 @@ const ORDERED: usize = 8;
 pub(super) fn nearest_first<T: Real>(boxed: &[(Eval<T>, PruneBound<T>)], p: &V3<T>, mut d: T) -> T {
     let n = boxed.len().min(ORDERED);
     let mut lbs = [T::zero(); ORDERED];
+    let mut keys = [0.0; ORDERED];
     let mut order = [0usize; ORDERED];
     for (i, (_, bound)) in boxed[..n].iter().enumerate() {
         lbs[i] = bound.lower(p);
-        // Insertion by the first lane's bound.
-        let key = lbs[i].lane(0);
+        // Insertion by the first lane's bound, read out of the lanes once.
+        keys[i] = lbs[i].lane(0);
         let mut j = i;
-        while j > 0 && lbs[order[j - 1]].lane(0) > key {
+        while j > 0 && keys[order[j - 1]] > keys[i] {
             order[j] = order[j - 1];
             j -= 1;
         }
         order[j] = i;
     }
     for &i in &order[..n] {
-        if T::any(lbs[i].lt(d) | lbs[i].le(T::zero())) {
+        if may_be_below(lbs[i], d) {
             d = d.min((boxed[i].0)(p));
         }
     }
@@ -109,9 +116,8 @@ const MIN_CHILDREN: usize = 12;
 const LEAF: usize = 3;
 
 struct Bvh<T: Real> {
-    c: V3<T>,
-    h: V3<T>,
-    kappa: T,
+    /// The box of every child below.
+    bound: PruneBound<T>,
     kind: Kind<T>,
 }
 
@@ -124,7 +130,6 @@ impl<T: Real> Bvh<T> {
     fn build(mut items: Vec<(PruneBox, Eval<T>)>) -> Bvh<T> {
         let aabb = items.iter().map(|(b, _)| b.aabb).reduce(|a, b| a.union(&b)).expect("non-empty");
         let kappa = items.iter().map(|(b, _)| b.kappa).fold(1.0, f64::min);
-        let (c, h) = (V3::splat(aabb.center()), V3::splat(aabb.half_extents()));
         let kind = if items.len() <= LEAF {
             Kind::Leaf(items.into_iter().map(|(_, f)| f).collect())
         } else {
@@ -144,17 +149,17 @@ impl<T: Real> Bvh<T> {
             let right = items.split_off(items.len() / 2);
             Kind::Split(Box::new(Bvh::build(items)), Box::new(Bvh::build(right)))
         };
-        Bvh { c, h, kappa: T::splat(kappa), kind }
+        Bvh { bound: PruneBound::new(&PruneBox { aabb, kappa }), kind }
     }
 
     /// Lower bound of every child below, lane by lane (0 inside the box).
     #[inline]
     fn bound(&self, p: &V3<T>) -> T {
-        self.kappa * box_distance(*p - self.c, self.h).max(T::zero())
+        self.bound.lower(p)
     }
 
     fn visit(&self, p: &V3<T>, lb: T, d: &mut T) {
-        if !T::any(lb.lt(*d) | lb.le(T::zero())) {
+        if !may_be_below(lb, *d) {
             return;
         }
         match &self.kind {
