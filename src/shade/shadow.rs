@@ -28,15 +28,21 @@ fn longest_step<T: Real>(t: T) -> T {
     T::splat(SHADOW_STEP).max(t * T::splat(SHADOW_STEP_GROWTH))
 }
 
-/// How low the tree may dip between the sample at `t` (distance `d`) and the one `s` before it
-/// (distance `previous`): it is 1-Lipschitz, so at least `d` and `previous` less the distance to
-/// each sample, a bound lowest where those two meet, `y` back from `t` (returned, in `[0, s]`),
-/// at `(d + previous − s)/2`; also returned, the penumbra term `k·bound/(t − y)` there.
-#[inline]
-fn lowest_between<T: Real>(k: T, d: T, previous: T, s: T, t: T) -> (T, T) {
+/// Where the tree may dip lowest between the sample at `t` (distance `d`) and the one `s` before
+/// it (distance `previous`): it is 1-Lipschitz, so at least `d` and `previous` less the distance
+/// to each sample, a bound lowest where those two meet, `y` back from `t` (returned, in `[0, s]`),
+/// at `(d + previous − s)/2`; also returned, the lanes where that lies strictly between them.
+#[inline(always)]
+fn lowest_point<T: Real>(d: T, previous: T, s: T) -> (T, T::Mask) {
     let (zero, half) = (T::zero(), T::splat(0.5));
     let y = ((s + d - previous) * half).clamp(zero, s);
-    (y, k * (d - y).max(previous - (s - y)).max(zero) / (t - y))
+    (y, y.gt(zero) & y.lt(s))
+}
+
+/// The penumbra term `k·bound/(t − y)` at the [`lowest_point`] `y`.
+#[inline(always)]
+fn dip_at<T: Real>(k: T, d: T, previous: T, s: T, t: T, y: T) -> T {
+    k * (d - y).max(previous - (s - y)).max(T::zero()) / (t - y)
 }
 
 /// Shadow rays, one a lane, towards a light: what [`soft_shadow`] estimates and
@@ -171,11 +177,16 @@ pub fn soft_shadow_near<T: Real>(near: &[NearTree<'_, T>], f: &Eval<T>, rays: &S
             }
         };
         evals += 1;
-        res = T::select(looking, res.min(k * d / between), res);
+        if T::any(looking) {
+            res = T::select(looking, res.min(k * d / between), res);
+        }
         let sampled = marching & !looking;
         let sample = res.min(k * d / t);
-        let (y, dip) = lowest_between(k, d, previous, s, t);
-        looking = sampled & dip.lt(sample) & y.gt(zero) & y.lt(s);
+        // Only lanes whose lowest point lies strictly between the samples may look there; where
+        // none does, the bound at that point (its division) is not needed.
+        let (y, cand) = lowest_point(d, previous, s);
+        let cand = sampled & cand;
+        looking = if T::any(cand) { cand & dip_at(k, d, previous, s, t, y).lt(sample) } else { T::mask_splat(false) };
         between = T::select(looking, t - y, between);
         res = T::select(sampled, sample, res);
         let step = d.clamp(T::splat(1e-3), longest_step(t));
@@ -192,7 +203,12 @@ pub fn soft_shadow_near<T: Real>(near: &[NearTree<'_, T>], f: &Eval<T>, rays: &S
         let mut bound = d - step - T::splat(1e-4) * (one + t);
         // Both samples a skip looks at lie within the tree's reach.
         let within = |t: T| (t + longest_step(t)).le(reach);
-        let mut skip = sampled & marching & skippable_pair(bound, t, res) & within(t);
+        // A skip needs the bound to reach the longest step: where no lane's does, none skips.
+        let may_skip = sampled & marching & bound.ge(longest_step(t));
+        if !T::any(may_skip) {
+            continue;
+        }
+        let mut skip = may_skip & skippable_pair(bound, t, res) & within(t);
         while T::any(skip) {
             let longest = longest_step(t);
             t = T::select(skip, t + longest, t);
