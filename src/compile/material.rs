@@ -9,7 +9,7 @@ use crate::lanes::{Real, V3};
 use crate::sdf::{Blend, Material, Node, Sdf, smooth_max, smooth_min};
 
 use super::distance::node;
-use super::union::PruneBound;
+use super::union::{ORDERED, PruneBound, nearest_order};
 
 /// Distance and material id (as a float lane, exact for small integers) at a point.
 pub type MaterialEval<T> = Box<dyn Fn(&V3<T>) -> (T, T) + Send + Sync>;
@@ -141,9 +141,6 @@ fn leaf_ids(s: &Sdf, current: usize, table: &mut MaterialTable, ids: &mut Vec<us
     }
 }
 
-/// Most boxed children a union's lookup orders by distance; further ones follow in their order.
-const ORDERED: usize = 8;
-
 /// The nearest child so far of a union's lookup: its distance, id, and place among the children.
 #[derive(Clone, Copy)]
 struct Nearest<T: Real> {
@@ -187,20 +184,8 @@ fn union<T: Real>(c: &[Sdf], current: usize, table: &mut MaterialTable, used: &m
         for (f, rank) in &plain {
             near.offer(f(p), *rank);
         }
-        let n = boxed.len().min(ORDERED);
-        let mut lbs = [T::zero(); ORDERED];
-        let mut order = [0usize; ORDERED];
-        let mut keys = [0.0; ORDERED];
-        for (i, (_, _, bound)) in boxed[..n].iter().enumerate() {
-            lbs[i] = bound.lower(p);
-            keys[i] = lbs[i].lane(0);
-            let mut j = i;
-            while j > 0 && keys[order[j - 1]] > keys[i] {
-                order[j] = order[j - 1];
-                j -= 1;
-            }
-            order[j] = i;
-        }
+        let (mut lbs, mut order) = ([T::zero(); ORDERED], [0usize; ORDERED]);
+        let n = nearest_order(&boxed, |(_, _, b)| b, p, &mut lbs, &mut order);
         // A bound is rounded like any other value: one that exceeds the minimum by less than a
         // generous allowance for that (10⁻⁵ of the point's largest coordinate) keeps the child,
         // which may still be as near as the minimum and earlier.

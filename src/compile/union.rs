@@ -75,19 +75,22 @@ pub(super) fn closure_pair<T: Real>(
 }
 
 /// Most boxed closures a small union orders by distance; further ones follow in their order.
-const ORDERED: usize = 8;
+pub(super) const ORDERED: usize = 8;
 
-/// The minimum of `d` and the `boxed` closures at `p`, visited nearest box first (on the first
-/// lane), each only where its box does not rule it out on every lane: a near child lowers the
-/// minimum that the farther ones are then tested against.
+/// Writes the lower bounds at `p` of the first [`ORDERED`] of `items` (their boxes by `bound`)
+/// into `lbs`, and their order by the first lane's (nearest first) into `order`; returns how many.
 #[inline(always)]
-pub(super) fn nearest_first<T: Real>(boxed: &[(Eval<T>, PruneBound<T>)], p: &V3<T>, mut d: T) -> T {
-    let n = boxed.len().min(ORDERED);
-    let mut lbs = [T::zero(); ORDERED];
+pub(super) fn nearest_order<T: Real, X>(
+    items: &[X],
+    bound: impl Fn(&X) -> &PruneBound<T>,
+    p: &V3<T>,
+    lbs: &mut [T; ORDERED],
+    order: &mut [usize; ORDERED],
+) -> usize {
+    let n = items.len().min(ORDERED);
     let mut keys = [0.0; ORDERED];
-    let mut order = [0usize; ORDERED];
-    for (i, (_, bound)) in boxed[..n].iter().enumerate() {
-        lbs[i] = bound.lower(p);
+    for (i, item) in items[..n].iter().enumerate() {
+        lbs[i] = bound(item).lower(p);
         // Insertion by the first lane's bound, read out of the lanes once.
         keys[i] = lbs[i].lane(0);
         let mut j = i;
@@ -97,6 +100,16 @@ pub(super) fn nearest_first<T: Real>(boxed: &[(Eval<T>, PruneBound<T>)], p: &V3<
         }
         order[j] = i;
     }
+    n
+}
+
+/// The minimum of `d` and the `boxed` closures at `p`, visited nearest box first (on the first
+/// lane), each only where its box does not rule it out on every lane: a near child lowers the
+/// minimum that the farther ones are then tested against.
+#[inline(always)]
+pub(super) fn nearest_first<T: Real>(boxed: &[(Eval<T>, PruneBound<T>)], p: &V3<T>, mut d: T) -> T {
+    let (mut lbs, mut order) = ([T::zero(); ORDERED], [0usize; ORDERED]);
+    let n = nearest_order(boxed, |(_, b)| b, p, &mut lbs, &mut order);
     for &i in &order[..n] {
         if may_be_below(lbs[i], d) {
             d = d.min((boxed[i].0)(p));
