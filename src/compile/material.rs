@@ -9,7 +9,7 @@ use crate::lanes::{Real, V3};
 use crate::sdf::{Blend, Material, Node, Sdf, smooth_max, smooth_min};
 
 use super::distance::node;
-use super::union::{ORDERED, PruneBound, nearest_order};
+use super::union::{ORDERED, PruneBound, may_be_below, nearest_order};
 
 /// Distance and material id (as a float lane, exact for small integers) at a point.
 pub type MaterialEval<T> = Box<dyn Fn(&V3<T>) -> (T, T) + Send + Sync>;
@@ -190,7 +190,7 @@ fn union<T: Real>(c: &[Sdf], current: usize, table: &mut MaterialTable, used: &m
         // generous allowance for that (10⁻⁵ of the point's largest coordinate) keeps the child,
         // which may still be as near as the minimum and earlier.
         let allowance = T::splat(1e-5) * (T::one() + p.x.abs().max(p.y.abs()).max(p.z.abs()));
-        let may_take = |lb: T, d: T| T::any(lb.le(d + allowance) | lb.le(T::zero()));
+        let may_take = |lb: T, d: T| may_be_below(lb, d + allowance);
         for &i in &order[..n] {
             let (f, rank, _) = &boxed[i];
             if may_take(lbs[i], near.d) {

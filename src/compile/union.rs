@@ -165,12 +165,6 @@ impl<T: Real> Bvh<T> {
         Bvh { bound: PruneBound::new(&PruneBox { aabb, kappa }), kind }
     }
 
-    /// Lower bound of every child below, lane by lane (0 inside the box).
-    #[inline]
-    fn bound(&self, p: &V3<T>) -> T {
-        self.bound.lower(p)
-    }
-
     fn visit(&self, p: &V3<T>, lb: T, d: &mut T) {
         if !may_be_below(lb, *d) {
             return;
@@ -182,7 +176,7 @@ impl<T: Real> Bvh<T> {
                 }
             }
             Kind::Split(a, b) => {
-                let (la, lbb) = (a.bound(p), b.bound(p));
+                let (la, lbb) = (a.bound.lower(p), b.bound.lower(p));
                 // Nearer subtree first, judged on the first lane: it lowers d for the other.
                 if la.lane(0) <= lbb.lane(0) {
                     a.visit(p, la, d);
@@ -216,7 +210,7 @@ pub(super) fn union<T: Real>(children: &[Sdf]) -> Option<Eval<T>> {
         for f in &always {
             d = d.min(f(p));
         }
-        bvh.visit(p, bvh.bound(p), &mut d);
+        bvh.visit(p, bvh.bound.lower(p), &mut d);
         d
     }))
 }
