@@ -1,7 +1,10 @@
 //! `octomarch animate`: shards as parallel processes cover a range exactly once, a rerun resumes,
 //! the scheduler's variables name the shard, and bad input exits 2 without writing a frame.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::ScratchDir;
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn animate(args: &[&str], env: &[(&str, &str)]) -> Command {
@@ -13,10 +16,8 @@ fn animate(args: &[&str], env: &[(&str, &str)]) -> Command {
     c
 }
 
-fn fresh_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("octomarch-animate-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn fresh_dir(name: &str) -> ScratchDir {
+    ScratchDir::new(&format!("animate-{name}"))
 }
 
 fn files(dir: &Path) -> Vec<String> {
@@ -71,7 +72,6 @@ fn three_parallel_shards_render_every_frame_once_and_a_rerun_resumes() {
     let v = summary(&animate(&common, &[]).output().unwrap());
     assert_eq!((v["rendered"].as_u64(), v["skipped"].as_u64()), (Some(2), Some(10)), "{v}");
     assert_eq!(files(&dir), want);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -88,7 +88,6 @@ fn slurm_and_kubernetes_variables_name_the_shard() {
     // Shard 1 of 3 took frames 1 and 4, shard 0 took 0, 3 and 6.
     let want: Vec<String> = [0, 1, 3, 4, 6].iter().map(|i| format!("frame_{i:05}.png")).collect();
     assert_eq!(files(&dir), want);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -116,7 +115,6 @@ fn bad_input_exits_2_with_one_line_and_no_frame() {
     }
     let out = animate(&["part1", "-o", "/proc/no/such/dir", "--size", "16x9"], &[]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Ctrl-C (SIGINT) stops after the frame being rendered: a clear message, exit 130, only whole
@@ -141,7 +139,6 @@ fn an_interrupt_stops_between_frames() {
     let frames = files(&dir);
     assert!(frames.iter().all(|f| f.starts_with("frame_") && f.ends_with(".png")), "left behind: {frames:?}");
     assert!(frames.len() < 100000);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// SIGKILL mid-frame: what is left under frame names decodes, and a rerun renders only what is
@@ -177,7 +174,6 @@ fn a_killed_run_leaves_only_whole_frames_and_resumes() {
     for f in &left {
         assert!(image::open(dir.join(f)).is_ok(), "{f} does not decode");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `octomarch gif` assembles the frames into one animated GIF with every frame in order; bad
@@ -215,5 +211,4 @@ fn frames_become_an_animated_gif() {
         assert_eq!(String::from_utf8_lossy(&out.stderr).trim_end().lines().count(), 1);
     }
     assert!(!dir.join("z.gif").exists() && !dir.join("y.gif").exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }

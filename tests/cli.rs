@@ -1,16 +1,16 @@
 //! The command line: JSON fields other tools read, exit codes, and that bad input writes nothing.
 
-use std::path::PathBuf;
+mod common;
+
+use common::ScratchDir;
 use std::process::{Command, Output};
 
 fn octomarch(args: &[&str], dir: &std::path::Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_octomarch")).args(args).current_dir(dir).output().expect("binary runs")
 }
 
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("octomarch-cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tempdir(name: &str) -> ScratchDir {
+    ScratchDir::new(&format!("cli-{name}"))
 }
 
 fn json(out: &Output) -> serde_json::Value {

@@ -4,8 +4,8 @@
 
 mod common;
 
+use common::ScratchDir;
 use std::io::{BufRead, BufReader};
-use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
@@ -53,10 +53,8 @@ fn display(test: &str) -> Option<Display> {
     }
 }
 
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("octomarch-window-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tempdir(name: &str) -> ScratchDir {
+    ScratchDir::new(&format!("window-{name}"))
 }
 
 fn bin() -> Command {

@@ -157,3 +157,40 @@ pub fn hit_mismatch(a: &Frame, b: &Frame) -> f64 {
     assert_eq!(a.depth.len(), n, "hit masks need the depth buffer");
     (0..n).filter(|&i| a.is_hit(i) != b.is_hit(i)).count() as f64 / n as f64
 }
+
+/// A directory of its own under the system's temporary one for a test's files: removed when
+/// dropped, unless the test is failing, when it is kept (and named) for a look at what was left.
+pub struct ScratchDir(std::path::PathBuf);
+
+impl ScratchDir {
+    /// An empty directory `octomarch-{name}-{pid}`.
+    pub fn new(name: &str) -> ScratchDir {
+        let d = std::env::temp_dir().join(format!("octomarch-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap_or_else(|e| panic!("cannot create {}: {e}", d.display()));
+        ScratchDir(d)
+    }
+}
+
+impl std::ops::Deref for ScratchDir {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::path::Path> for ScratchDir {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for ScratchDir {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            eprintln!("kept {} for a look", self.0.display());
+        } else {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
