@@ -159,11 +159,37 @@ pub(crate) fn smooth_min<T: Real>(a: T, b: T, k: T, inv_k: T) -> T {
     let (a, b) = (a.clamp_huge(), b.clamp_huge());
     let half = T::splat(0.5);
     let h = (half + half * (b - a) * inv_k).clamp(T::zero(), T::one());
-    T::mix(b, a, h) - k * h * (T::one() - h)
+    let g = T::one() - h;
+    // a·h + b·(1 − h), not b + (a − b)·h: where the children are k apart (h = 0 or 1) this is
+    // exactly the nearer one, the value per-tile pruning keeps of the blend there. The other
+    // form rounds a − b to the farther child's precision: the showcase's blob was 6e-8 off at
+    // its surface, and its pruned normals 1/255 apart on seven pixels.
+    a * h + b * g - k * h * g
 }
 
 /// Polynomial smooth maximum: `−smooth_min(−a, −b)`.
 #[inline]
 pub(crate) fn smooth_max<T: Real>(a: T, b: T, k: T, inv_k: T) -> T {
     -smooth_min(-a, -b, k, inv_k)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{smooth_max, smooth_min};
+
+    /// Children at least `k` apart: the blend is the nearer (farther) child to the bit in f32,
+    /// the value per-tile pruning keeps of it, also where that child is tiny beside the other.
+    #[test]
+    fn a_decided_blend_is_exactly_one_child() {
+        let k = 0.35f32;
+        let pairs = [(1.3e-5f32, 0.9f32), (-2.7e-6, 0.5), (0.0137, 12.0), (3.0, -0.2), (7.1e-4, -41.3), (0.4, 0.75)];
+        for (a, b) in pairs {
+            assert_eq!(smooth_min(a, b, k, 1.0 / k).to_bits(), a.min(b).to_bits(), "min of {a}, {b}");
+            assert_eq!(smooth_max(a, b, k, 1.0 / k).to_bits(), a.max(b).to_bits(), "max of {a}, {b}");
+        }
+        // Within k the blend lies below both, by at most k/4.
+        let (a, b) = (0.1f32, 0.2f32);
+        let s = smooth_min(a, b, k, 1.0 / k);
+        assert!(s < a && s >= a - k / 4.0, "{s}");
+    }
 }

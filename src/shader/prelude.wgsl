@@ -85,7 +85,8 @@ fn smooth_min(a0: f32, b0: f32, k: f32, inv_k: f32) -> f32 {
     let a: f32 = clamp_huge(a0);
     let b: f32 = clamp_huge(b0);
     let h: f32 = clamp(0.5 + 0.5 * (b - a) * inv_k, 0.0, 1.0);
-    return b + (a - b) * h - k * h * (1.0 - h);
+    let g: f32 = 1.0 - h;
+    return a * h + b * g - k * h * g;
 }
 
 // csg::smooth_max.
