@@ -519,8 +519,6 @@ impl<T: Real> LaneState<T> {
         let aside = probe | gap | look_miss | fine;
         // At least two spacings of the lane type at `t`: ε/64 of the f32 floor of ε is less than
         // one, and the step would not move the ray.
-        // At least two spacings of the lane type at `t`: ε/64 of the f32 floor of ε is less than
-        // one, and the step would not move the ray.
         let fine_step = d.max(eps * T::splat(FINE_STEP)).max(self.t * T::splat(2.0 * T::EPSILON));
         let ordinary = T::select(fine, fine_step, self.relaxed_step(d, m));
         let probe_step = aim.step;
