@@ -436,10 +436,19 @@ fn fuzz_finding_a_shell_thinner_than_an_aimed_probe_passes() {
 /// corpus), **open**: an ellipsoid of radii (0.05000145, 0.05, 0.05) minus a sphere of radius
 /// 0.05, seen from 0.9 away: two caps at most 1.45e-6 thick (at the poles, thinning to nothing
 /// at the equator), one of them seen face-on, 1.06 % of the pixels missed (the reference resolves
-/// them: only 13 pixels are finer than f32). Session 18's code fails the same way. The cap is
-/// far thinner than the hit threshold there and its distance, `max(e, −s)`, is nowhere deeper
-/// than about half its thickness, so (not yet traced) probes likely pass it and the looks into
-/// their gaps land beside it. Kept as a test to run with `--ignored` until the march resolves it.
+/// them: only 13 pixels are finer than f32). Session 18's code fails the same way. Traced
+/// (session 24, one lane, default settings): along a missed ray the f32 distance follows the
+/// f64 one to 5e-9, falling at 0.55–0.65 a unit of `t` to about −1e-7 and rising again, so the
+/// inside is 1–4 spacings of f32 at t ≈ 0.87 (6e-8) long, against a hit threshold of 1.7e-5. The
+/// ray comes within 16 ε, its aimed probe lands 4e-6 past the cap (outside again), and the look
+/// into the gap goes to the gap's middle-half bound, 0.75 of the way (the two ends' distances put
+/// the dip at 0.94: where the cap is); it reads 8e-6, more than ε/8, so the ray goes back to the
+/// probe and marches on. Tried: the first look of a gap at the unclamped share where slopes are
+/// read (1.06 → 0.193 %, the rest rays whose `t` cannot land inside; `stress/disc_needle`, whose
+/// bound is loose, 54.2 dB against its 55 dB floor), and a distance below two spacings of `t`
+/// taken as a hit (in f32 the cap's V cannot be told from a surface the distance only touches:
+/// ten or more other findings and seeds fail). Kept as a test to run with `--ignored` until the
+/// march resolves it.
 #[test]
 #[ignore = "fuzz finding 18, open: a cap 1.45e-6 thick seen face-on is missed on 1.06 % of the pixels"]
 fn fuzz_finding_a_cap_thinner_than_the_probes_is_missed() {
