@@ -132,8 +132,9 @@ pub(crate) struct LaneState<T: Real> {
     prev_step: T,
     /// The step taken from the last accepted point, probe or not (the cap's extrapolation).
     last_step: T,
-    /// Smallest `d/t` seen and where: the best candidate at the step cap.
-    best_err: T,
+    /// The point of smallest `d/t` seen, its distance and where: the best candidate at the
+    /// step cap.
+    best_d: T,
     best_t: T,
     /// Lanes whose current point is a probe (see [`PROBE`]), and the safe point it was taken from.
     probing: T::Mask,
@@ -246,7 +247,7 @@ impl<T: Real> LaneState<T> {
             prev_d: T::zero(),
             prev_step: T::zero(),
             last_step: T::zero(),
-            best_err: T::splat(f64::INFINITY),
+            best_d: T::splat(f64::INFINITY),
             best_t: t0,
             probing: T::mask_splat(false),
             probe_from: t0,
@@ -279,7 +280,7 @@ impl<T: Real> LaneState<T> {
             self.w = T::select(fresh, T::splat(first_omega(m)), self.w);
         }
         if m.step_cap == StepCap::Best {
-            self.best_err = T::select(fresh, T::splat(f64::INFINITY), self.best_err);
+            self.best_d = T::select(fresh, T::splat(f64::INFINITY), self.best_d);
             self.best_t = T::select(fresh, t0, self.best_t);
         }
         if m.refine {
@@ -328,9 +329,10 @@ impl<T: Real> LaneState<T> {
             self.w = T::select(ok & self.prev_step.gt(zero), closing.omega(), self.w);
         }
         if m.step_cap == StepCap::Best {
-            let err = d / self.t.max(T::splat(1e-30));
-            let better = ok & err.lt(self.best_err);
-            self.best_err = T::select(better, err, self.best_err);
+            // d/t below the best's, multiplied out: a division every step stalled on the divider.
+            let tiny = T::splat(1e-30);
+            let better = ok & (d * self.best_t.max(tiny)).lt(self.best_d * self.t.max(tiny));
+            self.best_d = T::select(better, d, self.best_d);
             self.best_t = T::select(better, self.t, self.best_t);
         }
         let eps = m.epsilon(self.t);
@@ -586,7 +588,7 @@ impl<T: Real> LaneState<T> {
         if m.step_cap != StepCap::Best {
             return 0;
         }
-        let d = self.best_err * self.best_t.max(T::splat(1e-30));
+        let d = self.best_d;
         let near = capped & d.lt(T::splat(CAP_HIT_FACTOR) * m.epsilon(self.best_t));
         let last_t = self.t;
         // With refinement the candidate goes one sphere step on, as every refined hit does.

@@ -99,7 +99,7 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
     var prev_d: f32 = 0.0;
     var prev_step: f32 = 0.0;
     var last_step: f32 = 0.0;
-    var best_err: f32 = 1e38;
+    var best_d: f32 = 1e38;
     var best_t: f32 = t0;
     var probing: bool = false;
     var probe_from: f32 = t0;
@@ -135,9 +135,9 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 }
             }
             if (CAP_BEST && ok) {
-                let err: f32 = d / max(t, 1e-30);
-                if (err < best_err) {
-                    best_err = err;
+                // d/t below the best's, multiplied out (LaneState::step).
+                if (d * max(best_t, 1e-30) < best_d * max(t, 1e-30)) {
+                    best_d = d;
                     best_t = t;
                 }
             }
@@ -266,7 +266,6 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
         // miss). At the cap with a check due, the check comes first, as on the CPU.
         let due: bool = GRAZING_CHECK > 0u && n % max(GRAZING_CHECK, 1u) == 0u;
         let capped: bool = n >= max_steps;
-        let best_d: f32 = best_err * max(best_t, 1e-30);
         let best_hit: bool = CAP_BEST && best_d < CAP_HIT_FACTOR * epsilon_at(best_t, eps_rel);
         // With refinement the candidate goes one sphere step on (retire_capped).
         let best_at: f32 = select(best_t, best_t + best_d, REFINE);
