@@ -73,6 +73,10 @@ pub trait Real:
     fn from_lanes(f: impl FnMut(usize) -> f64) -> Self;
     /// The lanes as f32, in one go (slots past `LANES` are zero): how results leave a packet.
     fn to_f32_lanes(self) -> [f32; MAX_LANES];
+    /// The lanes, whole numbers in `0..2^24`, as u32 in one go (slots past `LANES` are zero):
+    /// how packed colours leave a packet, one vector conversion rather than a saturating cast
+    /// a lane.
+    fn to_u32_lanes(self) -> [u32; MAX_LANES];
     /// Reads `LANES` consecutive lane values (a vector load for a packet).
     fn read_lanes(src: &[Self::Elem]) -> Self;
     /// Writes the `LANES` lane values to the front of `out` (a vector store for a packet).
@@ -204,6 +208,12 @@ macro_rules! scalar_real {
                 a
             }
             #[inline]
+            fn to_u32_lanes(self) -> [u32; MAX_LANES] {
+                let mut a = [0; MAX_LANES];
+                a[0] = self as u32;
+                a
+            }
+            #[inline]
             fn read_lanes(src: &[$t]) -> Self {
                 src[0]
             }
@@ -314,6 +324,16 @@ macro_rules! wide_real {
             fn to_f32_lanes(self) -> [f32; MAX_LANES] {
                 let mut a = [0.0; MAX_LANES];
                 a[..$n].copy_from_slice(&self.to_array());
+                a
+            }
+            #[inline]
+            fn to_u32_lanes(self) -> [u32; MAX_LANES] {
+                // Truncation is exact on whole numbers; the cast of each i32 is a bit copy.
+                let whole = self.fast_trunc_int().to_array();
+                let mut a = [0; MAX_LANES];
+                for (dst, v) in a.iter_mut().zip(whole) {
+                    *dst = v as u32;
+                }
                 a
             }
             #[inline]
@@ -596,6 +616,27 @@ mod tests {
                 assert_eq!(T::bitmask(T::mask_from_bits(bits)), bits, "{} lanes", T::LANES);
             }
             assert_eq!(T::bitmask(T::mask_splat(true)), T::LANE_BITS);
+        }
+        check::<f32>();
+        check::<f64>();
+        check::<f32x8>();
+        check::<f32x16>();
+        check::<Pair<f32x8>>();
+        check::<Pair<f32x16>>();
+    }
+
+    /// `to_u32_lanes` gives each lane's whole number, in lane order, zeros past the lanes, on
+    /// every lane type (colours up to 2^24 − 1 included).
+    #[test]
+    fn whole_lanes_convert_to_u32_in_order() {
+        fn check<T: Real>() {
+            let value =
+                |i: usize| [0.0, 1.0, 255.0, 65_536.0 * 255.0 + 256.0 * 7.0 + 3.0, 16_777_215.0][i % 5] + i as f64;
+            let got = T::from_lanes(|i| value(i).min(16_777_215.0)).to_u32_lanes();
+            for (i, &v) in got.iter().enumerate() {
+                let want = if i < T::LANES { value(i).min(16_777_215.0) as u32 } else { 0 };
+                assert_eq!(v, want, "lane {i} of {}", T::LANES);
+            }
         }
         check::<f32>();
         check::<f64>();

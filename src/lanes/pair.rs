@@ -91,6 +91,12 @@ impl<T: Real<Elem = f32>> Real for Pair<T> {
         lo
     }
     #[inline(always)]
+    fn to_u32_lanes(self) -> [u32; MAX_LANES] {
+        let (mut lo, hi) = (self.0.to_u32_lanes(), self.1.to_u32_lanes());
+        lo[T::LANES..Self::LANES].copy_from_slice(&hi[..T::LANES]);
+        lo
+    }
+    #[inline(always)]
     fn read_lanes(src: &[f32]) -> Self {
         Pair(T::read_lanes(src), T::read_lanes(&src[T::LANES..]))
     }

@@ -142,7 +142,7 @@ pub(crate) fn shade_packet<T: Real>(
         // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
         let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
         let packed = byte(shown.x) + byte(shown.y) * T::splat(256.0) + byte(shown.z) * T::splat(65536.0);
-        packed.to_f32_lanes().map(|v| v as u32 | 0xff00_0000)
+        packed.to_u32_lanes().map(|v| v | 0xff00_0000)
     };
     store_rows::<T, u8, 4>(out.rgba, valid, corner, out.width, |i| rgba[i].to_le_bytes());
     if let Some(depth) = out.depth.as_deref_mut() {
