@@ -43,6 +43,9 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
     let mut s = LaneState::new(T::zero(), T::zero(), T::mask_splat(false), m);
     let mut dir = V3::<T>::splat(DVec3::ZERO);
     let mut iterations = 0u32;
+    // The refills' gathered inputs: made once, not zeroed for every refill (a lane that takes
+    // no ray keeps what it had, and `fresh` leaves it out).
+    let mut g = [[T::Elem::default(); MAX_LANES]; 5];
     loop {
         let idle = T::LANE_BITS & !T::bitmask(s.active);
         // Refilled together once enough lanes idle (MarchParams::refill_wait), or stored at once
@@ -52,7 +55,7 @@ pub fn march_stream<T: Real>(f: &Eval<T>, origin: &V3<T>, batch: &mut RayBatch<T
             store(batch, &slot, idle & held, &s);
             held &= !idle;
             if next < batch.queued {
-                let (g, got) = refill(batch, &mut slot, idle, &mut next);
+                let got = refill(batch, &mut slot, idle, &mut next, &mut g);
                 held |= got;
                 let fresh = T::mask_from_bits(got);
                 let d = V3::new(T::read_lanes(&g[0]), T::read_lanes(&g[1]), T::read_lanes(&g[2]));
@@ -113,16 +116,16 @@ fn store<T: Real>(b: &mut RayBatch<T>, slot: &[usize; MAX_LANES], lanes: u32, s:
     }
 }
 
-/// Gives the next queued rays to the lanes of `idle`: their inputs gathered lane by lane
-/// (direction x, y, z, t0, t1), and the lanes that got one, as bits.
+/// Gives the next queued rays to the lanes of `idle`: their inputs gathered lane by lane into
+/// `g` (direction x, y, z, t0, t1); returns the lanes that got one, as bits.
 #[inline]
 fn refill<T: Real>(
     b: &RayBatch<T>,
     slot: &mut [usize; MAX_LANES],
     idle: u32,
     next: &mut usize,
-) -> ([[T::Elem; MAX_LANES]; 5], u32) {
-    let mut g = [[T::Elem::default(); MAX_LANES]; 5];
+    g: &mut [[T::Elem; MAX_LANES]; 5],
+) -> u32 {
     let mut got = 0;
     for i in set_lanes(idle) {
         if *next >= b.queued {
@@ -138,5 +141,5 @@ fn refill<T: Real>(
         g[3][i] = b.t[r];
         g[4][i] = b.t1[r];
     }
-    (g, got)
+    got
 }
