@@ -116,8 +116,9 @@ fn ray_stream_matches_packet_marching() {
     }
 }
 
-/// Culling and per-tile pruning change no pixel that matters: every built-in scene rendered with
-/// and without them gives the same hit mask and the same picture (to rounding), at a size whose
+/// Culling and per-tile pruning (a tile's rays and cones clipped to its pruned tree's bounds
+/// included) change no pixel that matters: every built-in scene rendered with and without them
+/// gives the same hit mask and the same picture (to rounding), at a size whose
 /// last band, tile and block are partial, and from a camera moved off the one compiled for.
 #[test]
 fn culling_and_pruning_change_nothing() {

@@ -27,6 +27,8 @@ pub struct Variant<T: Real> {
     pub nodes: usize,
     /// The box outside which the pruned tree is at least the slack it was pruned for.
     pub reach: Aabb,
+    /// The pruned tree's bounds ([`Sdf::bounds`]): where the tile's surfaces lie.
+    pub bounds: Aabb,
     /// Whether the pruned tree twists or bends space ([`Sdf::has_warp`]).
     pub warped: bool,
 }
@@ -40,6 +42,7 @@ impl<T: Real> Variant<T> {
             single: (T::LANES > 1).then(|| compile::<f32>(tree)),
             nodes: tree.node_count(),
             reach: tree.bounds_at(slack),
+            bounds: tree.bounds(),
             warped: tree.has_warp(),
         }
     }

@@ -1,6 +1,6 @@
 //! One band of rows, tile by tile: tiles and 8×8 blocks whose frustum cannot reach the scene
 //! are filled with the background; the rest get the tree pruned for their tile, the cone
-//! pre-pass, then their packets generated and clipped to the scene bounds, marched — each packet
+//! pre-pass, then their packets generated and clipped to that tree's bounds, marched — each packet
 //! on its own, or the whole tile as one ray stream ([`Prepared::stream`]) — and handed to
 //! [`packet`](super::packet) for shading.
 
@@ -12,7 +12,7 @@ use super::{Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
-use crate::march::{MarchParams, RayBatch, Strategy, TileMarcher, cone_starts, refill_wait};
+use crate::march::{MarchParams, MarchSettings, RayBatch, Strategy, TileMarcher, cone_starts, refill_wait};
 use crate::sdf::{Aabb, Ball, RayClip};
 use crate::shade::AO_REACH;
 use glam::DVec3;
@@ -130,13 +130,18 @@ pub(crate) struct BandCtx<'a, T: Real> {
     pub phases: bool,
 }
 
-/// The tree one tile marches, borrowed from the prepared scene or a pruned variant.
+/// The tree one tile marches, borrowed from the prepared scene or a pruned variant, and the
+/// box its rays and cones are clipped to.
 struct Tree<'a, T: Real> {
     dist: &'a Eval<T>,
     single: Option<&'a Eval<f32>>,
     nodes: u64,
     /// Twists or bends space: its rays' steps do not read the distance's slope.
     warped: bool,
+    /// The rays' box relative to the eye (`None`: not clipped).
+    clip: Option<RayClip<T>>,
+    /// The distances from the eye between which the cones march.
+    cone_range: (f64, f64),
 }
 
 /// What a band's tiles share once the band starts.
@@ -145,9 +150,8 @@ struct Band<'a, T: Real> {
     packets: PacketCtx<'a, T>,
     /// The camera-relative eye.
     origin: DVec3,
-    /// The camera's and the bounds' constants in the lane type, converted once per band.
+    /// The camera's constants in the lane type, converted once per band.
     dirs: LaneRays<T>,
-    clip: Option<RayClip<T>>,
     /// How far hit points may lie off the surface (the frame's culling slack).
     slack: f64,
     /// Where a packet is wider than a cone cell: its lanes in the left cell.
@@ -224,10 +228,10 @@ impl<T: Real> Band<'_, T> {
     }
 
     /// The rays of the packet at `(px, py)` of `tile`: directions, and each lane's interval
-    /// clipped to the scene bounds and to `[min_dist, max_dist)`, starting no earlier than where
+    /// clipped to the tile tree's bounds and to `[min_dist, max_dist)`, starting no earlier than where
     /// its cone stopped. Lanes whose interval is empty never march.
     #[inline(always)]
-    fn packet_rays(&self, tile: &Tile, (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
+    fn packet_rays(&self, tree: &Tree<'_, T>, tile: &Tile, (px, py): (usize, usize), y0: usize) -> (V3<T>, T, T) {
         let m = &self.p.scene.march;
         let cell = cone_cell::<T>();
         let k = cone_index(cell, px - tile.x0, py);
@@ -237,7 +241,7 @@ impl<T: Real> Band<'_, T> {
             T::splat(tile.cones[k])
         };
         let dir = self.dirs.dirs((px as f64, (y0 + py) as f64));
-        let (b0, b1) = match &self.clip {
+        let (b0, b1) = match &tree.clip {
             Some(clip) => clip.interval(&dir),
             None => (T::zero(), T::splat(f64::INFINITY)),
         };
@@ -279,7 +283,6 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         packets: PacketCtx::new(p, V3::splat(origin), ctx.params, ctx.view),
         origin,
         dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
-        clip: march_s.bounds.then(|| p.bounds.clip_from(origin)),
         slack: ctx.cull.map_or(0.0, |(planes, _)| planes.slack()),
         left_cell: T::mask_from_bits((0..T::LANES).filter(|i| i % pw < cone_cell::<T>().0).fold(0, |a, i| a | 1 << i)),
         variants: ctx.cull.map(|(_, v)| v),
@@ -290,15 +293,8 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     // Rays are clipped to the scene bounds: then a tile evaluates its tree only where its frustum
     // crosses them.
     let clip_box = march_s.bounds.then_some(&p.bounds);
-    // Cones march only through the bounds: every point nearer the eye than the box lies outside
-    // it, every point farther than its farthest corner too, and the rays are clipped to it.
-    let cone_range = match clip_box {
-        Some(b) => {
-            let (near, far) = b.distance_range(origin);
-            (march_s.min_dist.max(near), march_s.max_dist.min(far))
-        }
-        None => (march_s.min_dist, march_s.max_dist),
-    };
+    let scene_clip = clip_box.map(|b| (b.clip_from(origin), cone_range(b, origin, march_s)));
+    let unclipped = (march_s.min_dist, march_s.max_dist);
     // The tile's rays and outcomes: made once per band, on the first tile that has rays.
     let mut batch: Option<RayBatch<T>> = None;
     // Columns of dead blocks not yet filled: runs of them are filled at once.
@@ -326,13 +322,33 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         }
         let tree = match &tree {
             TileTree::Pruned(v) => {
-                Tree { dist: &v.dist, single: v.single.as_ref(), nodes: v.nodes as u64, warped: v.warped }
+                // The tile sees only the pruned tree's surfaces (what was dropped lies outside its
+                // frustum): its rays and cones are clipped to that tree's bounds.
+                let clip = clip_box.map(|b| {
+                    let tight = v.bounds.expand(march_s.bounds_slack()).intersect(b);
+                    (tight.clip_from(origin), cone_range(&tight, origin, march_s))
+                });
+                Tree {
+                    dist: &v.dist,
+                    single: v.single.as_ref(),
+                    nodes: v.nodes as u64,
+                    warped: v.warped,
+                    clip: clip.map(|c| c.0),
+                    cone_range: clip.map_or(unclipped, |c| c.1),
+                }
             }
-            _ => Tree { dist: &p.dist, single: p.single.as_ref(), nodes: p.nodes as u64, warped: p.warped },
+            _ => Tree {
+                dist: &p.dist,
+                single: p.single.as_ref(),
+                nodes: p.nodes as u64,
+                warped: p.warped,
+                clip: scene_clip.map(|c| c.0),
+                cone_range: scene_clip.map_or(unclipped, |c| c.1),
+            },
         };
         if march_s.cone {
             let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
-            let range = cone_range;
+            let range = tree.cone_range;
             let evals = cone_starts(tree.dist, origin, &cones[..n], range, &mut tile.cones);
             stats.sdf_evals += evals as u64 * T::LANES as u64;
         }
@@ -343,6 +359,14 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     out.fill(dead, background);
     clock.lap(&mut stats, Phase::Stores);
     stats
+}
+
+/// The distances from `origin` between which cones march inside the box `b`: every point nearer
+/// the eye than the box lies outside it, every point farther than its farthest corner too, and
+/// the rays are clipped to it.
+fn cone_range(b: &Aabb, origin: DVec3, m: &MarchSettings) -> (f64, f64) {
+    let (near, far) = b.distance_range(origin);
+    (m.min_dist.max(near), m.max_dist.min(far))
 }
 
 /// Which of the `blocks` blocks of a tile (block columns from `bx0`, block row `by`) can see the
@@ -387,7 +411,7 @@ fn march_tile<T: Real>(
 ) {
     let mut rays = 0;
     for corner in tile.packets::<T>(out.rows) {
-        let (dir, t0, t1) = band.packet_rays(tile, corner, out.y0);
+        let (dir, t0, t1) = band.packet_rays(tree, tile, corner, out.y0);
         b.start(rays, &dir, t0, t1, out.inside::<T>(corner));
         rays += T::LANES;
     }
