@@ -8,6 +8,7 @@
 
 use crate::compile::Eval;
 use crate::lanes::{Real, V3};
+use crate::sdf::Aabb;
 use glam::DVec3;
 
 /// A cone of rays from the eye: its unit axis and `spread = 2·sin(θ/2)`, θ the largest angle
@@ -21,11 +22,16 @@ pub struct Cone {
 }
 
 /// Safe start distances for `cones` from `origin` (camera-relative), written to `starts` (one
-/// per cone, none past `max_dist`); returns the number of packet evaluations spent.
+/// per cone, none past `max_dist`); returns the number of packet evaluations spent. Where the
+/// rays are clipped to `bounds` (whose points lie between `min_dist` and `max_dist` from the
+/// eye), each cone starts where its axis enters the box grown by the cone's width at
+/// `max_dist`, and one whose axis misses that box does not march: before it, and all along
+/// such a cone, every ray of the cone lies outside `bounds`.
 pub fn cone_starts<T: Real>(
     f: &Eval<T>,
     origin: DVec3,
     cones: &[Cone],
+    bounds: Option<&Aabb>,
     (min_dist, max_dist): (f64, f64),
     starts: &mut [f64],
 ) -> u32 {
@@ -34,8 +40,9 @@ pub fn cone_starts<T: Real>(
     // which the core overlaps (one packet's steps wait on each other).
     let mut chunks = cones.chunks(T::LANES).zip(starts.chunks_mut(T::LANES));
     while let Some((a, starts_a)) = chunks.next() {
-        let mut a = ConePacket::<T>::new(a, min_dist);
-        let mut b = chunks.next().map(|(b, starts_b)| (ConePacket::<T>::new(b, min_dist), starts_b));
+        let clip = bounds.map(|b| (b, origin));
+        let mut a = ConePacket::<T>::new(a, (min_dist, max_dist), clip);
+        let mut b = chunks.next().map(|(b, starts_b)| (ConePacket::<T>::new(b, (min_dist, max_dist), clip), starts_b));
         let (o, end) = (V3::<T>::splat(origin), T::splat(max_dist));
         for _ in 0..48 {
             let live_b = match &mut b {
@@ -73,14 +80,21 @@ struct ConePacket<T: Real> {
 }
 
 impl<T: Real> ConePacket<T> {
-    fn new(chunk: &[Cone], min_dist: f64) -> Self {
+    /// The cones of `chunk` from `min_dist`, or from where each enters `bounds` grown by its
+    /// width at `max_dist` (see [`cone_starts`]).
+    fn new(chunk: &[Cone], (min_dist, max_dist): (f64, f64), clip: Option<(&Aabb, DVec3)>) -> Self {
         let lane = |i: usize| &chunk[i.min(chunk.len() - 1)];
-        ConePacket {
-            dir: V3::<T>::from_lanes(|i| lane(i).axis),
-            k: T::from_lanes(|i| lane(i).spread),
-            s: T::splat(min_dist),
-            active: T::mask_splat(true),
+        let (dir, k) = (V3::<T>::from_lanes(|i| lane(i).axis), T::from_lanes(|i| lane(i).spread));
+        let (mut s, mut active) = (T::splat(min_dist), T::mask_splat(true));
+        if let Some((b, origin)) = clip.filter(|_| max_dist.is_finite()) {
+            let widest = chunk.iter().map(|c| c.spread).fold(0.0, f64::max);
+            // Grown by a further 10⁻⁵ of the range for the f32 rounding of the entry.
+            let grown = b.expand((widest + 1e-5) * max_dist);
+            let (enter, leave) = grown.clip_from::<T>(origin).interval(&dir);
+            active = enter.lt(leave) & enter.lt(T::splat(max_dist));
+            s = T::select(active, s.max(enter), T::splat(max_dist));
         }
+        ConePacket { dir, k, s, active }
     }
     /// One step with distance `d`; whether a cone still marches.
     #[inline(always)]

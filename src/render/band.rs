@@ -138,7 +138,8 @@ struct Tree<'a, T: Real> {
     nodes: u64,
     /// Twists or bends space: its rays' steps do not read the distance's slope.
     warped: bool,
-    /// The rays' box relative to the eye (`None`: not clipped).
+    /// The box the rays are clipped to (`None`: not clipped), and the same relative to the eye.
+    clip_box: Option<Aabb>,
     clip: Option<RayClip<T>>,
     /// The distances from the eye between which the cones march.
     cone_range: (f64, f64),
@@ -324,17 +325,15 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             TileTree::Pruned(v) => {
                 // The tile sees only the pruned tree's surfaces (what was dropped lies outside its
                 // frustum): its rays and cones are clipped to that tree's bounds.
-                let clip = clip_box.map(|b| {
-                    let tight = v.bounds.expand(march_s.bounds_slack()).intersect(b);
-                    (tight.clip_from(origin), cone_range(&tight, origin, march_s))
-                });
+                let tight = clip_box.map(|b| v.bounds.expand(march_s.bounds_slack()).intersect(b));
                 Tree {
                     dist: &v.dist,
                     single: v.single.as_ref(),
                     nodes: v.nodes as u64,
                     warped: v.warped,
-                    clip: clip.map(|c| c.0),
-                    cone_range: clip.map_or(unclipped, |c| c.1),
+                    clip_box: tight,
+                    clip: tight.map(|b| b.clip_from(origin)),
+                    cone_range: tight.map_or(unclipped, |b| cone_range(&b, origin, march_s)),
                 }
             }
             _ => Tree {
@@ -342,14 +341,15 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
                 single: p.single.as_ref(),
                 nodes: p.nodes as u64,
                 warped: p.warped,
+                clip_box: clip_box.copied(),
                 clip: scene_clip.map(|c| c.0),
                 cone_range: scene_clip.map_or(unclipped, |c| c.1),
             },
         };
         if march_s.cone {
             let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
-            let range = tree.cone_range;
-            let evals = cone_starts(tree.dist, origin, &cones[..n], range, &mut tile.cones);
+            let (bounds, range) = (tree.clip_box.as_ref(), tree.cone_range);
+            let evals = cone_starts(tree.dist, origin, &cones[..n], bounds, range, &mut tile.cones);
             stats.sdf_evals += evals as u64 * T::LANES as u64;
         }
         clock.lap(&mut stats, Phase::Cone);
