@@ -595,6 +595,18 @@ impl<T: Real> Neg for V3<T> {
 mod tests {
     use super::*;
 
+    /// Runs the generic function `check` for every lane type.
+    macro_rules! on_every_lane_type {
+        ($check:ident) => {
+            $check::<f32>();
+            $check::<f64>();
+            $check::<f32x8>();
+            $check::<f32x16>();
+            $check::<Pair<f32x8>>();
+            $check::<Pair<f32x16>>();
+        };
+    }
+
     /// `powi` agrees with `powf` where both apply (it replaces it for integer shininess).
     #[test]
     fn integer_powers_match_powf() {
@@ -617,12 +629,7 @@ mod tests {
             }
             assert_eq!(T::bitmask(T::mask_splat(true)), T::LANE_BITS);
         }
-        check::<f32>();
-        check::<f64>();
-        check::<f32x8>();
-        check::<f32x16>();
-        check::<Pair<f32x8>>();
-        check::<Pair<f32x16>>();
+        on_every_lane_type!(check);
     }
 
     /// `to_u32_lanes` gives each lane's whole number, in lane order, zeros past the lanes, on
@@ -638,11 +645,6 @@ mod tests {
                 assert_eq!(v, want, "lane {i} of {}", T::LANES);
             }
         }
-        check::<f32>();
-        check::<f64>();
-        check::<f32x8>();
-        check::<f32x16>();
-        check::<Pair<f32x8>>();
-        check::<Pair<f32x16>>();
+        on_every_lane_type!(check);
     }
 }
