@@ -194,7 +194,8 @@ pub use camera::{LaneRays, RayGen};
 pub use march::{
     AIM_PAST, AIM_RATE, BATCH, CAP_HIT_FACTOR, CONVERGED, EARLY_PROBE, EpsilonMode, FINE_SLOPE, FINE_STEP,
     GRAZING_CHECK, LOOKS_PER_PROBE_REACH, MORE_LOOKS, MarchParams, MarchSettings, NARROW, OMEGA_MARGIN, OMEGA_MAX,
-    PROBE, PROBE_MAX, REFILL_NODES, RayBatch, SettingsError, StepCap, Strategy, TileCost, TileMarcher, refill_wait,
+    PROBE, PROBE_MAX, REFILL_NODES, RayBatch, SettingsError, StepCap, Strategy, TIGHT_STRETCH, TileCost, TileMarcher,
+    refill_wait,
 };
 pub use shade::{
     AO_REACH, GRAZING_NORMAL, NEAR_SLACK, NearTree, PENUMBRA_TOLERANCE, ShadowRays, ambient_occlusion, facing,

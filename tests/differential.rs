@@ -443,14 +443,43 @@ fn fuzz_finding_a_shell_thinner_than_an_aimed_probe_passes() {
 /// ray comes within 16 ε, its aimed probe lands 4e-6 past the cap (outside again), and the look
 /// into the gap goes to the gap's middle-half bound, 0.75 of the way (the two ends' distances put
 /// the dip at 0.94: where the cap is); it reads 8e-6, more than ε/8, so the ray goes back to the
-/// probe and marches on. Tried: the first look of a gap at the unclamped share where slopes are
-/// read (1.06 → 0.193 %, the rest rays whose `t` cannot land inside; `stress/disc_needle`, whose
-/// bound is loose, 54.2 dB against its 55 dB floor), and a distance below two spacings of `t`
-/// taken as a hit (in f32 the cap's V cannot be told from a surface the distance only touches:
-/// ten or more other findings and seeds fail). Kept as a test to run with `--ignored` until the
-/// march resolves it.
+/// probe and marches on. Since session 25 a gap's first look goes to the ratio's dip unclamped
+/// where the bound is tight (`MarchParams::aim_dips`, `TIGHT_STRETCH`: no non-uniform scale or
+/// ellipsoid past 2:1; `stress/disc_needle`, whose 1000:1 scales make its bound loose, fell to
+/// 54.2 dB against its 55 dB floor when every tree aimed so): 1.06 → **0.193 %**. Left: rays
+/// whose looks land beside an inside only 1–4 spacings of `t` long (the f32 tree is negative
+/// within a few spacings of the reference's hit on all but 3 of the missed pixels, so they are
+/// not excused as finer than f32); looks on at the unclamped ratio crowd at one end (0.367 %).
+/// Tried too: a distance below two spacings of `t` taken as a hit (in f32 the cap's V cannot be
+/// told from a surface the distance only touches: ten or more other findings and seeds fail).
+/// Kept as a test to run with `--ignored` until the march resolves it.
 #[test]
-#[ignore = "fuzz finding 18, open: a cap 1.45e-6 thick seen face-on is missed on 1.06 % of the pixels"]
+fn fuzz_finding_18s_first_looks_aim_at_the_dip() {
+    let data = [0x06, 0x00, 0xfb, 0x01];
+    let scene =
+        arbitrary_scene(&mut arbitrary::Unstructured::new(&data), Mix::Plain).expect("finding 18 gives a scene");
+    // Its difference has an ellipsoid of radii 1.00003:1, a bound tight enough to aim by.
+    assert!(scene.sdf.stretch() < octomarch::TIGHT_STRETCH);
+    let e = differential(&scene);
+    // 1.06 % with every look kept to its gap's middle half; 0.193 % aimed.
+    assert!(e.hit_mismatch_resolved <= 0.0025, "hit mismatch {:.3} %", e.hit_mismatch_resolved * 100.0);
+}
+
+/// A tree's stretch is its most anisotropic non-uniform scale or ellipsoid, anywhere in it.
+#[test]
+fn stretch_is_the_most_anisotropic_scale_or_ellipsoid() {
+    use octomarch::{dvec3, ellipsoid, sphere};
+    let ball = sphere(1.0).unwrap();
+    assert_eq!(ball.stretch(), 1.0);
+    let disc = ball.scale_xyz(dvec3(2.0, 0.001, 2.0)).unwrap();
+    let egg = ellipsoid(dvec3(0.3, 0.2, 0.1)).unwrap();
+    assert!((disc.union(&ball).stretch() - 2000.0).abs() < 1e-9);
+    assert!((egg.translate(dvec3(1.0, 0.0, 0.0)).unwrap().difference(&disc).stretch() - 2000.0).abs() < 1e-9);
+    assert!((ball.union(&egg).stretch() - 3.0).abs() < 1e-12);
+}
+
+#[test]
+#[ignore = "fuzz finding 18, open: a cap 1.45e-6 thick seen face-on is missed on 0.193 % of the pixels (0.1 % allowed)"]
 fn fuzz_finding_a_cap_thinner_than_the_probes_is_missed() {
     octomarch::fuzzing::differential::differential_property(&[0x06, 0x00, 0xfb, 0x01]);
 }

@@ -5,6 +5,7 @@
 use super::{Eval, compile};
 use crate::lanes::Real;
 use crate::lanes::V3;
+use crate::march::TIGHT_STRETCH;
 use crate::sdf::{Aabb, Ball, CullTree, Dropped, Frustum, Probe, Sdf};
 use std::collections::HashMap;
 use std::sync::{Arc, RwLock};
@@ -31,6 +32,9 @@ pub struct Variant<T: Real> {
     pub bounds: Aabb,
     /// Whether the pruned tree twists or bends space ([`Sdf::has_warp`]).
     pub warped: bool,
+    /// Whether its bound is loose ([`Sdf::stretch`] past [`TIGHT_STRETCH`]): its rays' looks
+    /// are kept to their gaps' middle halves.
+    pub stretched: bool,
 }
 
 impl<T: Real> Variant<T> {
@@ -44,6 +48,7 @@ impl<T: Real> Variant<T> {
             reach: tree.bounds_at(slack),
             bounds: tree.bounds(),
             warped: tree.has_warp(),
+            stretched: tree.stretch() > TIGHT_STRETCH,
         }
     }
 }

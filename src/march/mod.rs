@@ -19,7 +19,7 @@ pub use tile::{Strategy, TileCost, TileMarcher};
 use state::LaneState;
 pub use state::{
     AIM_PAST, AIM_RATE, CAP_HIT_FACTOR, CONVERGED, EARLY_PROBE, FINE_SLOPE, FINE_STEP, GRAZING_CHECK,
-    LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX,
+    LOOKS_PER_PROBE_REACH, MORE_LOOKS, NARROW, OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX, TIGHT_STRETCH,
 };
 
 use crate::compile::Eval;
@@ -60,6 +60,11 @@ pub struct MarchParams<T> {
     /// default; the renderer turns it off for trees with twists or bends (a warp's bound curves
     /// along the ray, and its slope predicts nothing) and for the reference.
     pub slopes: bool,
+    /// With [`slopes`](Self::slopes), the first look into a probe's gap goes where the ratio of
+    /// the gap's ends' distances puts the dip, not kept to the gap's middle half (see
+    /// [`TIGHT_STRETCH`]). The renderer turns it off where a non-uniform scale or an ellipsoid
+    /// makes the bound loose.
+    pub aim_dips: bool,
     /// Steps the rays took before this march (a ray handed on from a packet): where the grazing
     /// checks' count starts.
     pub steps_before: u32,
@@ -100,6 +105,7 @@ impl<T: Real> MarchParams<T> {
             handoff: 0,
             grazing_check: s.grazing_check(),
             slopes: true,
+            aim_dips: true,
             steps_before: 0,
             refill_wait: 1,
         }

@@ -109,6 +109,15 @@ pub const FINE_STEP: f64 = 1.0 / 64.0;
 /// more evaluations, 0.1 about 20 %, with the same fuzz findings fixed.
 pub const FINE_SLOPE: f64 = 0.1;
 
+/// A tree whose non-uniform scales and ellipsoids stretch no axis more than this against another
+/// ([`Sdf::stretch`](crate::Sdf::stretch)) has a bound tight enough that the ratio of a gap's
+/// ends' distances says where the dip lies: the gap's first look goes there, unclamped
+/// ([`MarchParams::aim_dips`]). Kept to the gap's middle half, the look landed beside a cap 1e-6
+/// thick seen face-on (fuzz finding 18: the ratio put the dip at 0.94 of the gap, the look went to
+/// 0.75); under `stress/disc_needle`'s 1000:1 scales the ratio misleads and the clamped looks do
+/// better.
+pub const TIGHT_STRETCH: f64 = 2.0;
+
 /// Where each lane's ray stands.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LaneState<T: Real> {
@@ -349,10 +358,10 @@ impl<T: Real> LaneState<T> {
             // packet steps have a lane at a probe, look or fine march; most of those only probes):
             // those take the probes' rules with the look's masks known false.
             if T::any(ok & (self.looking | self.fine)) {
-                let ends = self.resolve_gap::<true>(d, ok, close, near, eps);
+                let ends = self.resolve_gap::<true>(d, ok, close, near, eps, m);
                 self.refined_step((d, closing), (ok, close), eps, ends, m)
             } else if T::any(ok & self.probing) {
-                let ends = self.resolve_gap::<false>(d, ok, close, near, eps);
+                let ends = self.resolve_gap::<false>(d, ok, close, near, eps, m);
                 self.refined_step((d, closing), (ok, close), eps, ends, m)
             } else if T::any(ok & !d.ge(eps * T::splat(EARLY_PROBE))) {
                 self.refined_step((d, closing), (ok, close), eps, GapEnds::none(), m)
@@ -391,6 +400,7 @@ impl<T: Real> LaneState<T> {
         close: T::Mask,
         near: T::Mask,
         eps: T,
+        m: &MarchParams<T>,
     ) -> GapEnds<T> {
         let (zero, no) = (T::zero(), T::mask_splat(false));
         let probed = ok & self.probing;
@@ -412,7 +422,7 @@ impl<T: Real> LaneState<T> {
             if LOOKS && T::any(looked) { self.look_again(d, look_miss, before_open, near, eps) } else { (no, no) };
         let fine = if LOOKS { ok & self.fine } else { no };
         self.looks_left = T::select(look_on | fine_from, self.looks_left - T::one(), self.looks_left);
-        let to_gap = if T::any(gap | look_on | fine_from) { self.dip(d, gap, fine_from) - self.t } else { zero };
+        let to_gap = if T::any(gap | look_on | fine_from) { self.dip(d, gap, fine_from, m) - self.t } else { zero };
         GapEnds { looked, look_hit, look_miss, crossed, gap, look_on, fine, fine_from, to_gap }
     }
 
@@ -460,7 +470,7 @@ impl<T: Real> LaneState<T> {
     /// Where the look into a gap goes (the `gap` lanes' own, the others' after looking on), or
     /// for the lanes of `fine_from` where their fine march starts.
     #[inline(always)]
-    fn dip(&self, d: T, gap: T::Mask, fine_from: T::Mask) -> T {
+    fn dip(&self, d: T, gap: T::Mask, fine_from: T::Mask, m: &MarchParams<T>) -> T {
         let zero = T::zero();
         // Where the (part of the) gap between the safe point and its far end is crossed if the
         // distance falls and rises there at one rate: a sheet the ray passes through reads
@@ -473,7 +483,9 @@ impl<T: Real> LaneState<T> {
         let (hi, d_hi) = (T::select(gap, self.t, self.look_from), T::select(gap, d, self.look_d));
         let sum = d_lo + d_hi;
         let share = T::select(sum.gt(zero), d_lo / sum.max(T::splat(1e-30)), T::splat(0.5));
-        let share = share.max(T::splat(0.25)).min(T::splat(0.75));
+        // A gap's first look takes the ratio as it is where the bound is tight (aim_dips).
+        let kept = share.max(T::splat(0.25)).min(T::splat(0.75));
+        let share = if m.slopes && m.aim_dips { T::select(gap, share, kept) } else { kept };
         let dip = (lo + (hi - lo) * share).max(lo + d_lo).min(hi - d_hi);
         T::select(fine_from, lo + d_lo, dip)
     }

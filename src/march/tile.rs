@@ -127,6 +127,7 @@ impl<T: Real> TileMarcher<'_, T> {
             handoff: 0,
             grazing_check: m.grazing_check,
             slopes: m.slopes,
+            aim_dips: m.aim_dips,
             steps_before: 0,
             refill_wait: 1,
         }

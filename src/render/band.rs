@@ -138,6 +138,8 @@ struct Tree<'a, T: Real> {
     nodes: u64,
     /// Twists or bends space: its rays' steps do not read the distance's slope.
     warped: bool,
+    /// Stretched by a non-uniform scale or an ellipsoid: its rays' looks do not aim at dips.
+    stretched: bool,
     /// The box the rays are clipped to (`None`: not clipped), and the same relative to the eye.
     clip_box: Option<Aabb>,
     clip: Option<RayClip<T>>,
@@ -331,6 +333,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
                     single: v.single.as_ref(),
                     nodes: v.nodes as u64,
                     warped: v.warped,
+                    stretched: v.stretched,
                     clip_box: tight,
                     clip: tight.map(|b| b.clip_from(origin)),
                     cone_range: tight.map_or(unclipped, |b| cone_range(&b, origin, march_s)),
@@ -341,6 +344,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
                 single: p.single.as_ref(),
                 nodes: p.nodes as u64,
                 warped: p.warped,
+                stretched: p.stretched,
                 clip_box: clip_box.copied(),
                 clip: scene_clip.map(|c| c.0),
                 cone_range: scene_clip.map_or(unclipped, |c| c.1),
@@ -420,6 +424,7 @@ fn march_tile<T: Real>(
     // A tile whose pruned tree dropped the scene's warps reads slopes like any other.
     let params = MarchParams {
         slopes: band.p.slopes && !tree.warped,
+        aim_dips: !tree.stretched,
         refill_wait: refill_wait(tree.nodes as f64),
         ..*band.packets.params
     };

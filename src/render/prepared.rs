@@ -5,7 +5,7 @@ use super::cull::FramePlanes;
 use super::{Frame, Outputs, RenderOptions, Stats, View};
 use crate::compile::{Eval, MaterialEval, MaterialTable, Variants, compile, compile_materials};
 use crate::lanes::Real;
-use crate::march::{CAP_HIT_FACTOR, MarchParams, StepCap};
+use crate::march::{CAP_HIT_FACTOR, MarchParams, StepCap, TIGHT_STRETCH};
 use crate::scene::Scene;
 use crate::sdf::{Aabb, Sdf, relocate, simplify};
 use crate::shade::{Lighting, NEAR_SLACK};
@@ -62,6 +62,9 @@ pub struct Prepared<T: Real> {
     pub slopes: bool,
     /// Whether the tree twists or bends space ([`Sdf::has_warp`]).
     pub warped: bool,
+    /// Whether a non-uniform scale or an ellipsoid makes its bound loose ([`Sdf::stretch`] past
+    /// [`TIGHT_STRETCH`]).
+    pub stretched: bool,
     /// The compiled tree (simplified, camera-relative).
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
@@ -213,6 +216,7 @@ impl<T: Real> Prepared<T> {
             lipschitz: tree.lipschitz() <= 1.0,
             slopes: true,
             warped: tree.has_warp(),
+            stretched: tree.stretch() > TIGHT_STRETCH,
             effects_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),

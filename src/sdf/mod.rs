@@ -315,6 +315,17 @@ impl Sdf {
     pub fn has_warp(&self) -> bool {
         matches!(self.node(), Node::Twist { .. } | Node::Bend { .. }) || self.children().iter().any(|c| c.has_warp())
     }
+    /// The largest ratio between a non-uniform scale's factors, or an ellipsoid's radii,
+    /// anywhere in the tree (1 where there is none): how far below the distance their
+    /// min-factor bounds may read.
+    pub fn stretch(&self) -> f64 {
+        let own = match self.node() {
+            Node::ScaleXyz { s, .. } => s.max_element() / s.min_element(),
+            Node::Primitive(Primitive::Ellipsoid { radii }) => radii.max_element() / radii.min_element(),
+            _ => 1.0,
+        };
+        self.children().iter().map(|c| c.stretch()).fold(own, f64::max)
+    }
     /// Conservative axis-aligned bounds of the shape's interior (may be infinite).
     pub fn bounds(&self) -> Aabb {
         bounds::of(self)

@@ -191,7 +191,9 @@ fn march(dir: vec3<f32>, t0: f32, t1: f32, eps_rel: f32) -> Marched {
                 // march says why): it divides in the ratio of its ends' distances, kept to its
                 // middle half and between the ends' unbounding spheres.
                 let sum: f32 = probe_d + d_hi;
-                let share: f32 = clamp(select(0.5, probe_d / max(sum, 1e-30), sum > 0.0), 0.25, 0.75);
+                let ratio: f32 = select(0.5, probe_d / max(sum, 1e-30), sum > 0.0);
+                // A gap's first look takes the ratio as it is where the bound is tight (aim_dips).
+                let share: f32 = select(clamp(ratio, 0.25, 0.75), ratio, AIM_DIPS && gap);
                 let dip: f32 = min(max(probe_from + (hi - probe_from) * share, probe_from + probe_d), hi - d_hi);
                 let to_gap: f32 = select(dip, probe_from + probe_d, fine_from) - t;
                 let plain: bool = ok && !looked && !crossed && !gap;

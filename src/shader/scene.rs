@@ -7,7 +7,7 @@ use super::numbers::{Numbers, literal};
 use super::tree::TreeCode;
 use crate::march::{
     AIM_PAST, AIM_RATE, CAP_HIT_FACTOR, CONVERGED, EARLY_PROBE, FINE_SLOPE, FINE_STEP, LOOKS_PER_PROBE_REACH,
-    MORE_LOOKS, NARROW, OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX, StepCap,
+    MORE_LOOKS, NARROW, OMEGA_MARGIN, OMEGA_MAX, PROBE, PROBE_MAX, StepCap, TIGHT_STRETCH,
 };
 use crate::render::View;
 use crate::scene::Scene;
@@ -87,9 +87,10 @@ fn settings(scene: &Scene, view: View, tree: &Sdf, needs_normals: bool, n: &mut 
     let mut s = String::new();
     let fog = l.fog.filter(|_| view == View::Color);
     let needs_normals = matches!(view, View::Normals | View::Shadows) || (view == View::Color && needs_normals);
-    let consts: [(&str, &str, String); 13] = [
+    let consts: [(&str, &str, String); 14] = [
         ("OVER_RELAX", "bool", (m.omega > 1.0).to_string()),
         ("SLOPES", "bool", (!tree.has_warp()).to_string()),
+        ("AIM_DIPS", "bool", (!tree.has_warp() && tree.stretch() <= TIGHT_STRETCH).to_string()),
         ("CAP_BEST", "bool", (m.step_cap == StepCap::Best).to_string()),
         ("REFINE", "bool", m.refine.to_string()),
         ("GRAZING_CHECK", "u32", format!("{}u", m.grazing_check())),
