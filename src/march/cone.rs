@@ -39,8 +39,8 @@ pub fn cone_starts<T: Real>(
     // Two packets of cones at a time, step by step: their evaluations are independent chains,
     // which the core overlaps (one packet's steps wait on each other).
     let mut chunks = cones.chunks(T::LANES).zip(starts.chunks_mut(T::LANES));
+    let clip = bounds.map(|b| (b, origin));
     while let Some((a, starts_a)) = chunks.next() {
-        let clip = bounds.map(|b| (b, origin));
         let mut a = ConePacket::<T>::new(a, (min_dist, max_dist), clip);
         let mut b = chunks.next().map(|(b, starts_b)| (ConePacket::<T>::new(b, (min_dist, max_dist), clip), starts_b));
         let (o, end) = (V3::<T>::splat(origin), T::splat(max_dist));
