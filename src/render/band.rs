@@ -296,8 +296,6 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     // Rays are clipped to the scene bounds: then a tile evaluates its tree only where its frustum
     // crosses them.
     let clip_box = march_s.bounds.then_some(&p.bounds);
-    let scene_clip = clip_box.map(|b| (b.clip_from(origin), cone_range(b, origin, march_s)));
-    let unclipped = (march_s.min_dist, march_s.max_dist);
     // The tile's rays and outcomes: made once per band, on the first tile that has rays.
     let mut batch: Option<RayBatch<T>> = None;
     // Columns of dead blocks not yet filled: runs of them are filled at once.
@@ -323,32 +321,22 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         if tile.live == 0 {
             continue;
         }
-        let tree = match &tree {
-            TileTree::Pruned(v) => {
-                // The tile sees only the pruned tree's surfaces (what was dropped lies outside its
-                // frustum): its rays and cones are clipped to that tree's bounds.
-                let tight = clip_box.map(|b| v.bounds.expand(march_s.bounds_slack()).intersect(b));
-                Tree {
-                    dist: &v.dist,
-                    single: v.single.as_ref(),
-                    nodes: v.nodes as u64,
-                    warped: v.warped,
-                    stretched: v.stretched,
-                    clip_box: tight,
-                    clip: tight.map(|b| b.clip_from(origin)),
-                    cone_range: tight.map_or(unclipped, |b| cone_range(&b, origin, march_s)),
-                }
-            }
-            _ => Tree {
-                dist: &p.dist,
-                single: p.single.as_ref(),
-                nodes: p.nodes as u64,
-                warped: p.warped,
-                stretched: p.stretched,
-                clip_box: clip_box.copied(),
-                clip: scene_clip.map(|c| c.0),
-                cone_range: scene_clip.map_or(unclipped, |c| c.1),
-            },
+        let (dist, single, nodes, warped, stretched, kept) = match &tree {
+            TileTree::Pruned(v) => (&v.dist, v.single.as_ref(), v.nodes, v.warped, v.stretched, Some(v.bounds)),
+            _ => (&p.dist, p.single.as_ref(), p.nodes, p.warped, p.stretched, None),
+        };
+        // A pruned tile sees only its tree's surfaces (what was dropped lies outside its
+        // frustum): its rays and cones are clipped to that tree's bounds.
+        let clip_box = clip_box.map(|b| kept.map_or(*b, |k| k.expand(march_s.bounds_slack()).intersect(b)));
+        let tree = Tree {
+            dist,
+            single,
+            nodes: nodes as u64,
+            warped,
+            stretched,
+            clip_box,
+            clip: clip_box.map(|b| b.clip_from(origin)),
+            cone_range: clip_box.map_or((march_s.min_dist, march_s.max_dist), |b| cone_range(&b, origin, march_s)),
         };
         if march_s.cone {
             let (cones, n) = tile_cones(rays, (tx, out.y0), cone_cell::<T>());
