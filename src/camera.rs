@@ -1,7 +1,7 @@
 //! The look-at camera (the article's `viewMatrix`) and ray generation for pixels and packets.
 
 use crate::lanes::{Real, V3};
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// A pinhole camera: `eye` looking at `target`, `up` the approximate up direction, `fov_y` the
 /// full vertical field of view in degrees. View space looks down −Z.
@@ -76,6 +76,14 @@ pub struct RayGen {
 }
 
 impl RayGen {
+    /// The same rays as seen from the frame centred on `origin` whose axes are the columns of
+    /// the rotation `axes` (world = origin + axes·local): the eye and the camera's basis in it.
+    pub fn in_frame(&self, origin: DVec3, axes: DMat3) -> RayGen {
+        let to_local = axes.transpose();
+        let turn = |v: DVec3| if axes == DMat3::IDENTITY { v } else { to_local * v };
+        RayGen { eye: turn(self.eye - origin), s: turn(self.s), u: turn(self.u), f: turn(self.f), ..*self }
+    }
+
     /// Unit direction through the centre of pixel (x, y), in f64.
     pub fn dir(&self, x: f64, y: f64) -> DVec3 {
         let vx = x + 0.5 - self.cx;

@@ -224,4 +224,4 @@ pub use quality::{
 };
 
 /// Re-exported so library users build vectors with the same type the API takes.
-pub use glam::{DVec3, dvec3};
+pub use glam::{DMat3, DVec3, dvec3};

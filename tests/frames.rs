@@ -4,7 +4,7 @@
 mod common;
 
 use common::{hit_mismatch, psnr};
-use octomarch::{Backend, Frame, Outputs, Prepared, RenderOptions, load_scene, render};
+use octomarch::{Backend, Frame, Outputs, Prepared, RenderOptions, View, load_scene, render};
 
 const PARTS: [(&str, f64); 6] =
     [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];
@@ -80,6 +80,41 @@ fn moving_lights_do_not_recompile() {
     assert_eq!(updated.rgba, fresh.rgba);
     let c = load_scene("part5", 1.0).unwrap();
     assert!(p.update(&c), "a different tree recompiles");
+}
+
+/// A scene turned as a whole (Part 6 turns about +Y) is compiled in its own axes, its rays turned
+/// instead of its points: it renders what the same tree compiled in the world's axes renders —
+/// colour (coloured by the world's normals), normals and depth — at the SIMD and the f64 lane
+/// types. (The world's axes are forced by a second, unseen shape at the root: a union does not
+/// turn.)
+#[test]
+fn a_scene_turned_as_a_whole_renders_as_in_the_worlds_axes() {
+    let turned = load_scene("part6", 3.44).expect("built-in scene loads");
+    let mut world = turned.clone();
+    let unseen = octomarch::sphere(0.01).and_then(|s| s.translate(octomarch::dvec3(50.0, 50.0, 50.0)));
+    world.sdf = turned.sdf.union(&unseen.expect("valid"));
+    let opts = RenderOptions::new(320, 180).with_outputs(Outputs::ALL);
+    for view in [View::Color, View::Normals] {
+        let opts = opts.with_view(view);
+        let (a, b) = (Prepared::<octomarch::f32x8>::new(&turned), Prepared::<octomarch::f32x8>::new(&world));
+        assert_ne!(a.axes, octomarch::DMat3::IDENTITY, "Part 6 is compiled in its own axes");
+        assert_eq!(b.axes, octomarch::DMat3::IDENTITY, "a union is compiled in the world's axes");
+        let (mut fa, mut fb) = (Frame::new(320, 180), Frame::new(320, 180));
+        a.render_into(&opts, &mut fa);
+        b.render_into(&opts, &mut fb);
+        let (mismatch, db) = (hit_mismatch(&fa, &fb), psnr(&fa.rgba, &fb.rgba));
+        let depth = fa.depth.iter().zip(&fb.depth).filter(|(x, y)| x.is_finite() && y.is_finite());
+        let worst = depth.map(|(x, y)| ((x - y) / y).abs()).fold(0.0, f32::max);
+        eprintln!("{view:?}: hit mismatch {:.4} %, {db:.1} dB, depth within {worst:.1e}", mismatch * 100.0);
+        assert!(fa.stats.hits > 1000, "the nut should be in view");
+        assert!(mismatch <= 0.001 && db >= 45.0, "{view:?}: {:.3} % mismatch, {db:.1} dB", mismatch * 100.0);
+        assert!(worst < 1e-3, "{view:?}: depths differ by {worst:.1e}");
+        let (mut ra, mut rb) = (Frame::new(320, 180), Frame::new(320, 180));
+        Prepared::<f64>::new(&turned).render_into(&opts, &mut ra);
+        Prepared::<f64>::new(&world).render_into(&opts, &mut rb);
+        let db = psnr(&ra.rgba, &rb.rgba);
+        assert!(hit_mismatch(&ra, &rb) <= 0.001 && db >= 60.0, "{view:?} in f64: {db:.1} dB");
+    }
 }
 
 /// The two ways of marching a tile — packet by packet, and the ray stream that refills lanes as

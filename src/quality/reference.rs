@@ -142,16 +142,16 @@ pub fn below_f32(scene: &Scene, opts: &RenderOptions, test: &Frame, reference: &
 }
 
 /// For each of `pixels`, whether the tree evaluated in `T` as a frame in `T` evaluates it (from
-/// the camera-relative eye, direction and distance in `T`) is inside (negative) at some point of
+/// the eye, direction and distance in `T`, in the tree's frame) is inside (negative) at some point of
 /// the pixel's ray within [`CONFIRM_SPAN`] f32 spacings of `depth` there.
 fn inside_near<T: Real>(scene: &Scene, opts: &RenderOptions, depth: &[f32], pixels: &[usize]) -> Vec<bool> {
     if pixels.is_empty() {
         return Vec::new();
     }
     let p = Prepared::<T>::new(scene);
-    let rays = scene.camera.rays(opts.width, opts.height);
+    let rays = p.rays(opts.width, opts.height);
     let width = opts.width as usize;
-    let eye = V3::<T>::splat(rays.eye - p.origin);
+    let eye = V3::<T>::splat(rays.eye);
     let inside = |i: usize| {
         let dir = V3::<T>::splat(rays.dir((i % width) as f64, (i / width) as f64));
         let t = T::splat(depth[i] as f64);

@@ -151,7 +151,7 @@ struct Tree<'a, T: Real> {
 struct Band<'a, T: Real> {
     p: &'a Prepared<T>,
     packets: PacketCtx<'a, T>,
-    /// The camera-relative eye.
+    /// The eye in the tree's frame.
     origin: DVec3,
     /// The camera's constants in the lane type, converted once per band.
     dirs: LaneRays<T>,
@@ -278,8 +278,9 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     let mut clock = PhaseClock::new(ctx.phases);
     let (p, rays) = (ctx.p, ctx.rays);
     let march_s = &p.scene.march;
-    // Camera-relative: positions are offsets from the point the tree was compiled around.
-    let origin = rays.eye - p.origin;
+    // The rays are in the tree's frame: positions are offsets from the point the tree was
+    // compiled around, in its axes.
+    let origin = rays.eye;
     let pw = packet_shape::<T>().0;
     let band = Band {
         p,

@@ -11,7 +11,7 @@ use crate::shade::{
     NearTree, ShadowRays, ambient_occlusion, facing, near_exact_limit, near_reach_limit, normal, penumbra_reference,
     shade_material, soft_shadow_near,
 };
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use std::sync::Arc;
 
 /// What every packet of a band shares, made once per band.
@@ -21,8 +21,11 @@ pub(crate) struct PacketCtx<'a, T: Real> {
     /// The frame's march constants (each tile's marcher starts from them).
     pub params: &'a MarchParams<T>,
     pub view: View,
-    /// The camera-relative eye, in lanes.
+    /// The eye in the tree's frame, in lanes.
     pub origin: V3<T>,
+    /// The tree's axes by rows (world = axes·local), where they are turned: what turns a normal
+    /// back to the world's axes for what shows it (`None`: the world's axes).
+    to_world: Option<[[T; 3]; 3]>,
     /// Whether the packet needs normals (its materials or the view).
     normals: bool,
     background: V3<T>,
@@ -44,6 +47,10 @@ impl<'a, T: Real> PacketCtx<'a, T> {
             params,
             view,
             origin,
+            to_world: (p.axes != DMat3::IDENTITY).then(|| {
+                let rows = p.axes.transpose();
+                [rows.x_axis, rows.y_axis, rows.z_axis].map(|r| [T::splat(r.x), T::splat(r.y), T::splat(r.z)])
+            }),
             normals: (p.needs_normals && view == View::Color) || matches!(view, View::Normals | View::Shadows),
             background: V3::splat(background),
             background_rgba: u32::from_le_bytes([r, g, b, 255]),
@@ -53,6 +60,11 @@ impl<'a, T: Real> PacketCtx<'a, T> {
     /// Whether the packets need normals (their materials or the view).
     pub fn needs_normals(&self) -> bool {
         self.normals
+    }
+    /// The normal `n` (in the tree's frame) in the world's axes.
+    #[inline]
+    fn world_normal(&self, n: V3<T>) -> V3<T> {
+        self.to_world.as_ref().map_or(n, |rows| n.mat_mul(rows))
     }
     /// The same context shading with `effects` (a tile's shadow and occlusion trees).
     pub fn with_effects<'b>(&self, effects: Option<&'b EffectTrees<T>>) -> PacketCtx<'b, T>
@@ -118,7 +130,7 @@ pub(crate) fn shade_packet<T: Real>(
                     None => c,
                 }
             }
-            View::Normals => V3::select(hit, (nrm + V3::splat(DVec3::ONE)) * half, shown),
+            View::Normals => V3::select(hit, (ctx.world_normal(nrm) + V3::splat(DVec3::ONE)) * half, shown),
             View::Shadows => {
                 let v = shadow_term(ctx, pos, nrm, hit, stats);
                 V3::select(hit, V3::new(v, v, v), shown)
@@ -312,6 +324,8 @@ fn shade<T: Real>(
         }
         v
     };
+    // Lighting is the same in any axes; a normal-coloured material shows the world's.
+    let world_n = ctx.world_normal(n);
     let mut colour = V3::<T>::splat(DVec3::ZERO);
     for (id, m) in p.table.materials.iter().enumerate() {
         let mask = match ids {
@@ -320,7 +334,7 @@ fn shade<T: Real>(
             None => continue,
         };
         if T::any(mask) {
-            let c = shade_material(m, lighting, pos, n, -dir, occlusion, &mut shadow);
+            let c = shade_material(m, lighting, (pos, n, world_n), -dir, occlusion, &mut shadow);
             colour = V3::select(mask, c, colour);
         }
     }

@@ -3,13 +3,14 @@
 use super::band::{BandCtx, BandOut, render_band};
 use super::cull::FramePlanes;
 use super::{Frame, Outputs, RenderOptions, Stats, View};
+use crate::camera::RayGen;
 use crate::compile::{Eval, MaterialEval, MaterialTable, Variants, compile, compile_materials};
 use crate::lanes::Real;
 use crate::march::{CAP_HIT_FACTOR, MarchParams, StepCap, TIGHT_STRETCH};
 use crate::scene::Scene;
-use crate::sdf::{Aabb, Sdf, relocate, simplify};
+use crate::sdf::{Aabb, Sdf, relocate, simplify, unturn};
 use crate::shade::{Lighting, NEAR_SLACK};
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex, PoisonError};
 
@@ -33,9 +34,13 @@ pub struct Prepared<T: Real> {
     /// Whether any material or view needs normals.
     pub needs_normals: bool,
     /// World point the tree was compiled around (the camera's eye at compile time): every
-    /// position below — rays, hits, lights, bounds — is relative to it.
+    /// position below — rays, hits, lights, bounds — is relative to it, in the axes `axes`.
     pub origin: DVec3,
-    /// The scene's lighting with light positions relative to `origin`.
+    /// The axes the tree was compiled in, as the columns of a rotation (world = origin +
+    /// axes·local): the rotation that turns the whole scene, where one does (the tree then turns
+    /// no point; the rays are turned instead, once per frame), else the identity.
+    pub axes: DMat3,
+    /// The scene's lighting with light positions in the tree's frame (`origin`, `axes`).
     pub lighting: Lighting,
     /// Bisection iterations on each hit (the reference renderer's; 0 otherwise).
     pub bisect: u32,
@@ -65,7 +70,7 @@ pub struct Prepared<T: Real> {
     /// Whether a non-uniform scale or an ellipsoid makes its bound loose ([`Sdf::stretch`] past
     /// [`TIGHT_STRETCH`]).
     pub stretched: bool,
-    /// The compiled tree (simplified, camera-relative).
+    /// The compiled tree (simplified, in the frame `origin`, `axes`).
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
     culling: Mutex<(Option<Arc<Variants<T>>>, FramePlanes)>,
@@ -107,7 +112,7 @@ pub struct EffectsCull<T: Real> {
 pub(crate) const AO_SLACK: f64 = 0.25;
 
 impl<T: Real> EffectsCull<T> {
-    /// For `tree` (camera-relative) lit by `lighting` (light positions camera-relative too);
+    /// For `tree` (in its frame) lit by `lighting` (light positions in that frame too);
     /// `None` without shadows and occlusion, or without finite bounds.
     fn new(tree: &Sdf, lighting: &Lighting, previous: Option<&EffectsCull<T>>) -> Option<Self> {
         let mut span = tree.bounds();
@@ -187,10 +192,10 @@ impl<T: Real> Prepared<T> {
 
     fn compiled(scene: &Scene) -> Self {
         let origin = scene.camera.eye;
-        let tree = relocate(&simplify(&scene.sdf), -origin);
+        let (tree, axes) = unturn(&relocate(&simplify(&scene.sdf), -origin));
         let mut lighting = scene.lighting.clone();
         for l in &mut lighting.lights {
-            l.pos -= origin;
+            l.pos = axes.transpose() * (l.pos - origin);
         }
         let mut table = MaterialTable::default();
         let materials = compile_materials::<T>(&tree, &scene.default_material, &mut table);
@@ -206,6 +211,7 @@ impl<T: Real> Prepared<T> {
             bounds: tree.bounds().expand(slack),
             needs_normals,
             origin,
+            axes,
             lighting,
             bisect: 0,
             dense_shadows: false,
@@ -256,7 +262,7 @@ impl<T: Real> Prepared<T> {
         }
         let mut lighting = scene.lighting.clone();
         for l in &mut lighting.lights {
-            l.pos -= self.origin;
+            l.pos = self.axes.transpose() * (l.pos - self.origin);
         }
         self.effects_cull = EffectsCull::new(&self.tree, &lighting, self.effects_cull.as_ref());
         self.lighting = lighting;
@@ -265,6 +271,11 @@ impl<T: Real> Prepared<T> {
         self.scene.background = scene.background;
         self.scene.lighting = scene.lighting.clone();
         false
+    }
+
+    /// The camera's rays for a `width` × `height` frame in the tree's frame (`origin`, `axes`).
+    pub fn rays(&self, width: u32, height: u32) -> RayGen {
+        self.scene.camera.rays(width, height).in_frame(self.origin, self.axes)
     }
 
     /// Renders into `frame` (resized to the options' size, with the options' buffers) on the
@@ -291,7 +302,7 @@ impl<T: Real> Prepared<T> {
         // The depth view's ramp spans the frame's own hits, known once every pixel is marched.
         let outputs = if opts.view == View::Depth { Outputs { depth: true, ..opts.outputs } } else { opts.outputs };
         frame.resize(opts.width, opts.height, outputs);
-        let rays = self.scene.camera.rays(opts.width, opts.height);
+        let rays = self.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
         let mut culling = self.culling.lock().unwrap_or_else(PoisonError::into_inner);
@@ -301,7 +312,7 @@ impl<T: Real> Prepared<T> {
             if variants.as_ref().is_none_or(|v| v.slack() != slack) {
                 *variants = Some(Arc::new(Variants::new(&self.tree, slack)));
             }
-            let eye = rays.eye - self.origin;
+            let eye = rays.eye;
             planes.refill(&rays, eye, (w, h), self.scene.march.max_dist, slack);
             if let Some(v) = variants.as_ref() {
                 planes.mark(|f| v.visible(f));

@@ -25,7 +25,7 @@ pub use frustum::{Frustum, Plane};
 pub use material::{Material, Rgb};
 pub use primitives::{box3, capsule, cone, cube, cylinder, ellipsoid, octahedron, plane, round_box, sphere, torus};
 pub use prune::{PruneBox, prune_box};
-pub use relocate::relocate;
+pub use relocate::{relocate, unturn};
 pub use simplify::simplify;
 
 pub(crate) use csg::{smooth_max, smooth_min};

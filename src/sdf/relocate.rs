@@ -34,3 +34,59 @@ pub fn relocate(s: &Sdf, v: DVec3) -> Sdf {
     };
     Sdf::new(node)
 }
+
+/// The tree in the axes of the rotation its root turns it by, and that rotation: where `s`
+/// (below its materials) is a rigid motion `rot`, `offset` that turns, the returned tree at `u`
+/// is `s` at `rot·u`; otherwise `s` itself and the identity. Rays turned by `rotᵀ` then march a
+/// tree that turns no point, where `s` turns every point it is evaluated at (the article's Part
+/// 6 turns its whole scene: a 3×3 product and a closure call every evaluation).
+pub fn unturn(s: &Sdf) -> (Sdf, DMat3) {
+    match s.node() {
+        Node::Material { child, material } => {
+            let (child, rot) = unturn(child);
+            (Sdf::new(Node::Material { child, material: material.clone() }), rot)
+        }
+        // s(p) = child(rotᵀ·(p − offset)), so s(rot·u) = child(u − rotᵀ·offset).
+        Node::Rigid { child, rot, offset } if *rot != DMat3::IDENTITY => {
+            (relocate(child, rot.transpose() * *offset), *rot)
+        }
+        _ => (s.clone(), DMat3::IDENTITY),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lanes::V3;
+    use crate::sdf::{box3, cylinder, sphere};
+    use crate::{Material, compile};
+
+    /// A scene turned as a whole, moved and given a material: the unturned tree at `u` is the
+    /// tree at `rot·u`, and a tree that does not turn comes back as it is.
+    #[test]
+    fn an_unturned_tree_is_the_tree_at_turned_points() {
+        let v = DVec3::new;
+        let nut = box3(v(0.9, 0.9, 0.9)).expect("valid").difference(&cylinder(0.5, 1.0).expect("valid"));
+        let ball = sphere(0.3).and_then(|s| s.translate(v(1.4, 0.0, 0.0))).expect("valid");
+        let turned = Sdf::union_all(&[nut, ball])
+            .expect("non-empty")
+            .rotate(v(0.3, 1.0, 0.2), 1.1)
+            .and_then(|s| s.translate(v(0.5, -2.0, 3.0)))
+            .expect("valid")
+            .material(Material::article());
+        let tree = relocate(&crate::simplify(&turned), v(-8.0, -5.0, -7.0));
+        let (unturned, rot) = unturn(&tree);
+        assert_ne!(rot, DMat3::IDENTITY);
+        assert!(matches!(unturned.node(), Node::Material { .. }));
+        let (f, g) = (compile::<f64>(&tree), compile::<f64>(&unturned));
+        for i in 0..500 {
+            let a = i as f64 * 0.731;
+            let u = v(3.0 * a.sin(), (i % 13) as f64 * 0.4 - 2.6, 2.0 * (1.3 * a).cos()) + v(-8.0, 3.0, -4.0);
+            let (d, e) = (f(&V3::splat(rot * u)), g(&V3::splat(u)));
+            assert!((d - e).abs() < 1e-12, "at {u}: {d} against {e}");
+        }
+        let still = box3(v(1.0, 1.0, 1.0)).and_then(|b| b.translate(v(1.0, 0.0, 0.0))).expect("valid");
+        let (same, rot) = unturn(&still);
+        assert_eq!((same, rot), (still, DMat3::IDENTITY));
+    }
+}

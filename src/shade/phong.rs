@@ -29,14 +29,15 @@ pub struct Lighting {
 }
 
 /// Colour of `material` at hit points `p` with unit normals `n` (or zero), seen along unit
-/// directions `view` (from the points towards the eye: the rays' directions reversed).
-/// `shadow(i)` gives the light-`i` visibility per lane and `occlusion` scales the ambient term.
+/// directions `view` (from the points towards the eye: the rays' directions reversed), all in
+/// the lights' frame; `world_n` is `n` in the world's axes (what a normal-coloured material
+/// shows). `shadow(i)` gives the light-`i` visibility per lane and `occlusion` scales the
+/// ambient term.
 #[inline]
 pub fn shade_material<T: Real>(
     material: &Material,
     lighting: &Lighting,
-    p: V3<T>,
-    n: V3<T>,
+    (p, n, world_n): (V3<T>, V3<T>, V3<T>),
     view: V3<T>,
     occlusion: T,
     mut shadow: impl FnMut(usize, &V3<T>) -> T,
@@ -46,7 +47,8 @@ pub fn shade_material<T: Real>(
         Material::Phong { ka, kd, ks, shininess } => (V3::splat(*ka), V3::splat(*kd), V3::splat(*ks), *shininess),
         Material::NormalPhong { ks, shininess } => {
             let half = T::splat(0.5);
-            let c = V3::new((n.x + T::one()) * half, (n.y + T::one()) * half, (n.z + T::one()) * half);
+            let w = world_n;
+            let c = V3::new((w.x + T::one()) * half, (w.y + T::one()) * half, (w.z + T::one()) * half);
             (c, c, V3::splat(*ks), *shininess)
         }
     };
