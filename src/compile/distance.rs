@@ -31,6 +31,14 @@ pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
     })
 }
 
+/// Compiles `s` without [`compile`]'s clamp, for callers whose every point lies within
+/// ±[`MAX_COORD`] (the march's, the cones' and the normals' points lie within `max_dist` ≤ 1e9 of
+/// the eye): there the clamp changes no coordinate, so the values are [`compile`]'s bit for bit,
+/// for a closure call and six comparisons less an evaluation (4.5 % of Part 6's frame).
+pub(crate) fn compile_unclamped<T: Real>(s: &Sdf) -> Eval<T> {
+    node::<T>(s)
+}
+
 /// Compiles one node (children recursively), without the root's clamp.
 pub(crate) fn node<T: Real>(s: &Sdf) -> Eval<T> {
     match s.node() {
@@ -323,5 +331,34 @@ pub(crate) fn point_map<T: Real>(s: &Sdf) -> PointMap<T> {
             Box::new(move |p| bend_point(*p, k).0)
         }
         _ => Box::new(|p| *p),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::same_bits::{assert_same_bits, for_every_lane_type};
+    use crate::sdf::{box3, simplify, sphere, torus};
+
+    /// Inside the clamp's box (the march's points, up to 1e9 from an eye up to 5e11 out) the
+    /// closure without the clamp gives the clamped one's bits.
+    fn unclamped_is_clamped_inside<T: Real>() {
+        let v = DVec3::new;
+        let blend = sphere(1.0).and_then(|s| s.smooth_union(&box3(v(0.5, 2.0, 0.5))?, 0.3)).expect("valid");
+        let twisted = torus(1.0, 0.2).and_then(|t| t.twist(0.7)).and_then(|t| t.rotate_x(0.4)).expect("valid");
+        for tree in [blend, twisted].map(|s| simplify(&s)) {
+            let (clamped, unclamped) = (compile::<T>(&tree), compile_unclamped::<T>(&tree));
+            for i in 0..400 {
+                let a = i as f64 * 0.377;
+                let scale = [1.0, 10.0, 1e4, 1e9, 4e11][i % 5];
+                let p = v(a.sin(), (1.3 * a).cos(), (0.7 * a).sin() - 0.2) * scale;
+                assert_same_bits(unclamped(&V3::splat(p)), clamped(&V3::splat(p)), "unclamped", p);
+            }
+        }
+    }
+
+    #[test]
+    fn the_unclamped_closure_is_the_clamped_one_inside_the_box() {
+        for_every_lane_type!(unclamped_is_clamped_inside);
     }
 }

@@ -14,6 +14,7 @@ mod union;
 mod variants;
 
 pub use distance::{Eval, compile};
+pub(crate) use distance::{MAX_COORD, compile_unclamped};
 pub use material::{MaterialEval, MaterialTable, compile_materials};
 pub use variants::{TileTree, Variant, Variants};
 

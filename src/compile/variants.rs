@@ -2,7 +2,7 @@
 //! [`CullTree`](crate::sdf::CullTree)), compiled once per set of dropped children and kept, so
 //! a window or an animation whose tree keeps its shape compiles each variant once.
 
-use super::{Eval, compile};
+use super::{Eval, compile, compile_unclamped};
 use crate::lanes::Real;
 use crate::lanes::V3;
 use crate::march::TIGHT_STRETCH;
@@ -39,10 +39,11 @@ pub struct Variant<T: Real> {
 
 impl<T: Real> Variant<T> {
     /// `tree` compiled for `T` (and f32 for hand-backs when `T` has several lanes), with its
-    /// reach at `slack`.
-    pub fn new(tree: &Sdf, slack: f64) -> Self {
+    /// reach at `slack`; without the clamp to ±`MAX_COORD` unless `clamped` (see
+    /// [`Variants::new`]).
+    pub fn new(tree: &Sdf, slack: f64, clamped: bool) -> Self {
         Variant {
-            dist: compile::<T>(tree),
+            dist: if clamped { compile::<T>(tree) } else { compile_unclamped::<T>(tree) },
             single: (T::LANES > 1).then(|| compile::<f32>(tree)),
             nodes: tree.node_count(),
             reach: tree.bounds_at(slack),
@@ -67,23 +68,30 @@ pub enum TileTree<T: Real> {
 pub struct Variants<T: Real> {
     tree: Sdf,
     cull: CullTree,
+    clamped: bool,
     cache: RwLock<HashMap<Dropped, Arc<Variant<T>>>>,
 }
 
 impl<T: Real> Variants<T> {
-    /// Variants of `tree` (as compiled: simplified, camera-relative) whose dropped children are
-    /// at least `slack` everywhere in the frustum they were dropped for.
-    pub fn new(tree: &Sdf, slack: f64) -> Self {
+    /// Variants of `tree` (as compiled: simplified, in the renderer's frame) whose dropped
+    /// children are at least `slack` everywhere in the frustum they were dropped for. Unless
+    /// `clamped`, their distances skip the clamp of coordinates to ±`MAX_COORD`: for callers
+    /// whose points all lie inside that box (the march's), where the clamp changes nothing.
+    pub fn new(tree: &Sdf, slack: f64, clamped: bool) -> Self {
         let probe = |s: &Sdf| {
             let f = compile::<f64>(s);
             Probe(Arc::new(move |p| f(&V3::splat(p))))
         };
         let cull = CullTree::with_probes(tree, slack, Some(&probe));
-        Variants { tree: tree.clone(), cull, cache: RwLock::new(HashMap::new()) }
+        Variants { tree: tree.clone(), cull, clamped, cache: RwLock::new(HashMap::new()) }
     }
     /// The slack these variants were built for.
     pub fn slack(&self) -> f64 {
         self.cull.slack()
+    }
+    /// Whether their distances clamp coordinates to ±`MAX_COORD` (see [`new`](Self::new)).
+    pub fn clamped(&self) -> bool {
+        self.clamped
     }
     /// Whether anything of the tree may be seen inside `f` (its root box alone: cheap).
     #[inline]
@@ -108,9 +116,9 @@ impl<T: Real> Variants<T> {
         if cache.len() >= MAX_VARIANTS {
             return TileTree::Full;
         }
-        let v = cache
-            .entry(dropped)
-            .or_insert_with(|| Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped), self.slack())));
+        let v = cache.entry(dropped).or_insert_with(|| {
+            Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped), self.slack(), self.clamped))
+        });
         TileTree::Pruned(v.clone())
     }
     /// The tree to evaluate inside the box `b` (shadow and occlusion rays: the box is both the

@@ -126,6 +126,9 @@ pub(crate) struct BandCtx<'a, T: Real> {
     pub view: View,
     /// Frustum planes of the frame's blocks, and the tree's pruned variants (`None`: no culling).
     pub cull: Option<(&'a FramePlanes, &'a Variants<T>)>,
+    /// The full tree as the frame's march evaluates it (without the clamp where its points lie
+    /// inside the clamp's box, see [`Prepared::march_dist`]).
+    pub full: &'a Eval<T>,
     /// Whether to time phases.
     pub phases: bool,
 }
@@ -324,7 +327,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
         }
         let (dist, single, nodes, warped, stretched, kept) = match &tree {
             TileTree::Pruned(v) => (&v.dist, v.single.as_ref(), v.nodes, v.warped, v.stretched, Some(v.bounds)),
-            _ => (&p.dist, p.single.as_ref(), p.nodes, p.warped, p.stretched, None),
+            _ => (ctx.full, p.single.as_ref(), p.nodes, p.warped, p.stretched, None),
         };
         // A pruned tile sees only its tree's surfaces (what was dropped lies outside its
         // frustum): its rays and cones are clipped to that tree's bounds.

@@ -4,7 +4,9 @@ use super::band::{BandCtx, BandOut, render_band};
 use super::cull::FramePlanes;
 use super::{Frame, Outputs, RenderOptions, Stats, View};
 use crate::camera::RayGen;
-use crate::compile::{Eval, MaterialEval, MaterialTable, Variants, compile, compile_materials};
+use crate::compile::{
+    Eval, MAX_COORD, MaterialEval, MaterialTable, Variants, compile, compile_materials, compile_unclamped,
+};
 use crate::lanes::Real;
 use crate::march::{CAP_HIT_FACTOR, MarchParams, StepCap, TIGHT_STRETCH};
 use crate::scene::Scene;
@@ -25,6 +27,10 @@ pub struct Prepared<T: Real> {
     pub scene: Scene,
     /// Distance.
     pub dist: Eval<T>,
+    /// The same without the clamp of coordinates to ±1e12, for points known to lie inside (what
+    /// the march, the cones and the normals evaluate while the eye is within 5e11 of `origin`):
+    /// the same values there, for less work.
+    pub march_dist: Eval<T>,
     /// Material lookup, when the scene has more than one material.
     pub materials: Option<MaterialEval<T>>,
     /// Materials by id.
@@ -136,12 +142,12 @@ impl<T: Real> EffectsCull<T> {
             return None;
         }
         let same = previous.filter(|p| p.variants.slack() == slack);
-        let variants = same.map_or_else(|| Arc::new(Variants::new(tree, slack)), |p| p.variants.clone());
+        let variants = same.map_or_else(|| Arc::new(Variants::new(tree, slack, true)), |p| p.variants.clone());
         let reach = same.map_or_else(|| tree.bounds_at(slack), |p| p.reach);
         let near = lighting.shadows.map(|_| match previous.and_then(|p| p.near.as_ref()) {
             Some(n) => n.clone(),
             None if slack == NEAR_SLACK => variants.clone(),
-            None => Arc::new(Variants::new(tree, NEAR_SLACK)),
+            None => Arc::new(Variants::new(tree, NEAR_SLACK, true)),
         });
         Some(EffectsCull { variants, reach, near })
     }
@@ -206,6 +212,7 @@ impl<T: Real> Prepared<T> {
         Prepared {
             scene: scene.clone(),
             dist: compile::<T>(&tree),
+            march_dist: compile_unclamped::<T>(&tree),
             materials,
             table,
             bounds: tree.bounds().expand(slack),
@@ -305,12 +312,15 @@ impl<T: Real> Prepared<T> {
         let rays = self.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
+        // The march's points lie within max_dist (at most 1e9) of the eye: while that keeps them
+        // inside the clamp's box, its trees skip the clamp.
+        let clamped = rays.eye.length() + self.scene.march.max_dist >= 0.5 * MAX_COORD;
         let mut culling = self.culling.lock().unwrap_or_else(PoisonError::into_inner);
         let (variants, planes) = &mut *culling;
         if self.cull {
             let slack = self.slack(rays.pixel_angle);
-            if variants.as_ref().is_none_or(|v| v.slack() != slack) {
-                *variants = Some(Arc::new(Variants::new(&self.tree, slack)));
+            if variants.as_ref().is_none_or(|v| v.slack() != slack || v.clamped() != clamped) {
+                *variants = Some(Arc::new(Variants::new(&self.tree, slack, clamped)));
             }
             let eye = rays.eye;
             planes.refill(&rays, eye, (w, h), self.scene.march.max_dist, slack);
@@ -324,6 +334,7 @@ impl<T: Real> Prepared<T> {
             params: &params,
             view: opts.view,
             cull: variants.as_deref().filter(|_| self.cull).map(|v| (&*planes, v)),
+            full: if clamped { &self.dist } else { &self.march_dist },
             phases: opts.phases,
         };
         let bands = h.div_ceil(BAND_ROWS);
