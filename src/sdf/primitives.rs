@@ -263,7 +263,15 @@ impl<T: Real> Around<T> {
 fn capped_cylinder<T: Real>(along: T, across: T, r: T, half_h: T) -> T {
     let dx = across - r;
     let dy = along.abs() - half_h;
-    dx.max(dy).min(T::zero()) + len2(dx.max(T::zero()), dy.max(T::zero()))
+    let zero = T::zero();
+    // The outside part's square root only where some lane lies beyond both the side and a cap:
+    // elsewhere one of the two is 0 and the length is the other, which √(x²) gives exactly (for
+    // x ≥ 2⁻⁶³ in f32; below it, within x). Square roots bound the evaluation of Part 6's nut
+    // (five to eight a point): 0.97x its frame at 720p, the showcase's studs (lanes on both
+    // sides of the test) unchanged at 1.003x. The same skip in the box cost both (1.015x, 1.04x).
+    let (ox, oy) = (dx.max(zero), dy.max(zero));
+    let outside = if T::any(dx.gt(zero) & dy.gt(zero)) { len2(ox, oy) } else { ox + oy };
+    dx.max(dy).min(zero) + outside
 }
 
 /// Inigo Quilez's exact octahedron, branch-free: the three "which face region" cases become masks.
