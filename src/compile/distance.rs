@@ -34,7 +34,7 @@ pub fn compile<T: Real>(s: &Sdf) -> Eval<T> {
 /// Compiles `s` without [`compile`]'s clamp, for callers whose every point lies within
 /// ±[`MAX_COORD`] (the march's, the cones' and the normals' points lie within `max_dist` ≤ 1e9 of
 /// the eye): there the clamp changes no coordinate, so the values are [`compile`]'s bit for bit,
-/// for a closure call and six comparisons less an evaluation (4.5 % of Part 6's frame).
+/// for a closure call and six comparisons less an evaluation (3-4 % of Part 6's frame).
 pub(crate) fn compile_unclamped<T: Real>(s: &Sdf) -> Eval<T> {
     node::<T>(s)
 }

@@ -35,7 +35,7 @@ pub struct Prepared<T: Real> {
     pub materials: Option<MaterialEval<T>>,
     /// Materials by id.
     pub table: MaterialTable,
-    /// Where surfaces can be: rays outside it are not marched.
+    /// Where surfaces can be, in the tree's frame: rays outside it are not marched.
     pub bounds: Aabb,
     /// Whether any material or view needs normals.
     pub needs_normals: bool,
