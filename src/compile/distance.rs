@@ -300,7 +300,7 @@ pub(crate) fn point_map<T: Real>(s: &Sdf) -> PointMap<T> {
     match s.node() {
         Node::Rigid { rot, offset, .. } => {
             let off = V3::<T>::splat(*offset);
-            let rows = [rot.x_axis, rot.y_axis, rot.z_axis].map(|c| [T::splat(c.x), T::splat(c.y), T::splat(c.z)]);
+            let rows = V3::<T>::rows_of_transpose(rot);
             Box::new(move |p| (*p - off).mat_mul(&rows))
         }
         Node::Scale { s, .. } => {

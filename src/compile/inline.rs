@@ -63,10 +63,7 @@ pub(super) fn inline_leaf<T: Real>(s: &Sdf) -> Option<InlineLeaf<T>> {
                 _ if *rot == glam::DMat3::IDENTITY => Place::Moved(off),
                 _ => match quarter_turns(rot) {
                     Some((axis, sign)) => Place::Turned(off, axis, V3::splat(sign)),
-                    None => Place::Rotated(
-                        off,
-                        [rot.x_axis, rot.y_axis, rot.z_axis].map(|c| [T::splat(c.x), T::splat(c.y), T::splat(c.z)]),
-                    ),
+                    None => Place::Rotated(off, V3::rows_of_transpose(rot)),
                 },
             };
             Some(InlineLeaf { place, leaf: Leaf::new(p) })

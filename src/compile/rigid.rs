@@ -40,7 +40,7 @@ where
     }
     let Some((axis, sign)) = quarter_turns(rot) else {
         // The rows of rotᵀ are the columns of rot.
-        let rows = [rot.x_axis, rot.y_axis, rot.z_axis].map(|c| [T::splat(c.x), T::splat(c.y), T::splat(c.z)]);
+        let rows = V3::<T>::rows_of_transpose(rot);
         return Box::new(move |p| f(&(*p - off).mat_mul(&rows)));
     };
     let sign = V3::<T>::splat(sign);

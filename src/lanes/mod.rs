@@ -554,6 +554,12 @@ impl<T: Real> V3<T> {
     pub fn select(m: T::Mask, a: Self, b: Self) -> Self {
         Self::new(T::select(m, a.x, b.x), T::select(m, a.y, b.y), T::select(m, a.z, b.z))
     }
+    /// The rows [`mat_mul`](Self::mat_mul) takes for `mᵀ` (the columns of `m`, in the lane type):
+    /// `v.mat_mul(&V3::rows_of_transpose(m))` is `mᵀ·v`, a rotation's inverse.
+    #[inline]
+    pub fn rows_of_transpose(m: &glam::DMat3) -> [[T; 3]; 3] {
+        [m.x_axis, m.y_axis, m.z_axis].map(|c| [T::splat(c.x), T::splat(c.y), T::splat(c.z)])
+    }
     /// `self` times a 3×3 matrix given by rows (`rows[i]·self` is component `i`).
     #[inline]
     pub fn mat_mul(self, rows: &[[T; 3]; 3]) -> Self {

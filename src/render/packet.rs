@@ -47,10 +47,7 @@ impl<'a, T: Real> PacketCtx<'a, T> {
             params,
             view,
             origin,
-            to_world: (p.axes != DMat3::IDENTITY).then(|| {
-                let rows = p.axes.transpose();
-                [rows.x_axis, rows.y_axis, rows.z_axis].map(|r| [T::splat(r.x), T::splat(r.y), T::splat(r.z)])
-            }),
+            to_world: (p.axes != DMat3::IDENTITY).then(|| V3::rows_of_transpose(&p.axes.transpose())),
             normals: (p.needs_normals && view == View::Color) || matches!(view, View::Normals | View::Shadows),
             background: V3::splat(background),
             background_rgba: u32::from_le_bytes([r, g, b, 255]),
