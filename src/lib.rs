@@ -204,8 +204,8 @@ pub use shade::{
 
 // 4. Rendering: tiles over the cores, shading, the frame and its statistics.
 pub use render::{
-    Backend, BackendError, Frame, MAX_PIXELS, MAX_SIDE, Outputs, Phase, Prepared, RenderOptions, Stats, View, render,
-    render_into, thread_pool, try_render, try_render_into,
+    Backend, BackendError, ColorOrder, Frame, MAX_PIXELS, MAX_SIDE, Outputs, Phase, Prepared, RenderOptions, Stats,
+    View, render, render_into, thread_pool, try_render, try_render_into,
 };
 // The GPU backend and exported shaders: the same tree as WGSL (and GLSL for Shadertoy).
 #[cfg(feature = "gpu")]

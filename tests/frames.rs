@@ -4,7 +4,7 @@
 mod common;
 
 use common::{hit_mismatch, psnr};
-use octomarch::{Backend, Frame, Outputs, Prepared, RenderOptions, View, load_scene, render};
+use octomarch::{Backend, ColorOrder, Frame, Outputs, Prepared, RenderOptions, View, load_scene, render};
 
 const PARTS: [(&str, f64); 6] =
     [("part1", 10.0), ("part2", 7.45), ("part3", 0.0), ("part4", 0.0), ("part5", 17.0), ("part6", 3.44)];
@@ -197,6 +197,41 @@ fn depth_and_steps_only_on_demand() {
     assert_eq!((all.depth.len(), all.steps.len()), (96 * 54, 96 * 54));
     assert_eq!(colour.rgba, all.rgba);
     assert_eq!(all.depth.iter().filter(|d| d.is_finite()).count() as u64, all.stats.hits);
+}
+
+/// A frame asked for in BGRA (a window's order) is the RGBA frame with red and blue swapped, on
+/// every CPU backend and view, culled background blocks and the fog's colour included; its PNG
+/// is the RGBA frame's, and comparisons read its channels in its own order.
+#[test]
+fn bgra_frames_are_rgba_frames_with_red_and_blue_swapped() {
+    let fogged = "scene(sphere(1.0).material(phong(0.2, vec3(0.9, 0.3, 0.1), 0.5, 8.0)))
+        .camera(vec3(0, 0, 6), vec3(0, 0, 0), 60.0).fog(vec3(0.2, 0.4, 0.9), 0.1)";
+    let scenes = [
+        load_scene("part6", 3.44).unwrap(),
+        octomarch::run_script(fogged, "fog.rhai", 0.0, Default::default()).unwrap(),
+    ];
+    for scene in &scenes {
+        for backend in [Backend::Simd, Backend::Scalar, Backend::Reference] {
+            for view in [View::Color, View::Normals, View::Depth, View::Steps, View::Shadows] {
+                let opts = RenderOptions::new(96, 54).with_backend(backend).with_view(view).with_outputs(Outputs::ALL);
+                let rgba = render(scene, &opts);
+                let mut bgra = render(scene, &opts.with_order(ColorOrder::Bgra));
+                assert_eq!((rgba.order, bgra.order), (ColorOrder::Rgba, ColorOrder::Bgra));
+                let swapped: Vec<u8> = rgba.rgba.chunks_exact(4).flat_map(|p| [p[2], p[1], p[0], p[3]]).collect();
+                assert!(bgra.rgba == swapped, "{backend} {view:?}: the BGRA frame is not the RGBA one swapped");
+                // Grey views of a black background cannot tell the orders apart; the others can.
+                let coloured = !matches!(view, View::Depth | View::Shadows);
+                assert!(!coloured || rgba.rgba.chunks_exact(4).any(|p| p[0] != p[2]), "{view:?}: not coloured");
+                assert_eq!(octomarch::compare(&bgra, &rgba).psnr_db, f64::INFINITY, "{backend} {view:?}");
+                let (mut a, mut b) = (std::io::Cursor::new(Vec::new()), std::io::Cursor::new(Vec::new()));
+                rgba.write_png(&mut a).unwrap();
+                bgra.write_png(&mut b).unwrap();
+                assert!(a.get_ref() == b.get_ref(), "{backend} {view:?}: PNGs differ");
+                bgra.reorder(ColorOrder::Rgba);
+                assert!(bgra.rgba == rgba.rgba && bgra.order == ColorOrder::Rgba);
+            }
+        }
+    }
 }
 
 /// A chain of smooth blends as deep as a script may build (each level a closure frame holding a

@@ -1,6 +1,7 @@
-//! The window under a real X server: a headless run's screenshot equals `render`, and live reload
-//! picks up edits but keeps the last good scene on a broken one. Needs `Xvfb` (or a `DISPLAY`);
-//! without one these tests print a notice and pass.
+//! The window under a real X server: a headless run's screenshot equals `render`, the pixels on
+//! the screen are the rendered ones, and live reload picks up edits but keeps the last good scene
+//! on a broken one. Needs `Xvfb` (or a `DISPLAY`; reading the screen back needs `Xvfb` and `xwd`);
+//! without them these tests print a notice and pass.
 
 mod common;
 
@@ -31,6 +32,11 @@ fn display(test: &str) -> Option<Display> {
     {
         return Some(Display { name: d, server: None });
     }
+    own_xvfb(test)
+}
+
+/// An `Xvfb` of 1280×1024 started for the test (no window manager: windows sit where they ask).
+fn own_xvfb(test: &str) -> Option<Display> {
     // -displayfd: Xvfb picks a free display itself and prints its number once it accepts clients.
     let spawned = Command::new("Xvfb")
         .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
@@ -126,6 +132,64 @@ fn headless_window_on_the_gpu_backend_equals_render() {
     assert_eq!(a.dimensions(), b.dimensions());
     let db = common::psnr(a.as_raw(), b.as_raw());
     assert!(db >= 40.0, "the window's GPU frame vs render --backend gpu: PSNR {db:.1} dB");
+}
+
+/// The screen of `disp` as 0RGB words, with its width and height: `xwd -root`'s dump of a
+/// 24-bit TrueColor screen (a big-endian header of 25 words, the colour map, then the pixels in
+/// the header's byte order). `None` where `xwd` is missing.
+fn screen(disp: &Display) -> Option<(Vec<u32>, usize, usize)> {
+    let out = Command::new("xwd").args(["-root", "-silent", "-display", &disp.name]).output().ok()?;
+    assert!(out.status.success(), "xwd failed: {}", String::from_utf8_lossy(&out.stderr));
+    let d = out.stdout;
+    let field = |k: usize| u32::from_be_bytes([d[4 * k], d[4 * k + 1], d[4 * k + 2], d[4 * k + 3]]) as usize;
+    let (header, width, height, lsb_first, bits, row) =
+        (field(0), field(4), field(5), field(7) == 0, field(11), field(12));
+    assert_eq!((bits, field(14), field(15), field(16)), (32, 0xff0000, 0xff00, 0xff), "a 24-bit TrueColor screen");
+    let pixels = &d[header + 12 * field(19)..];
+    let word = |i: usize| {
+        let b = [pixels[i], pixels[i + 1], pixels[i + 2], pixels[i + 3]];
+        (if lsb_first { u32::from_le_bytes(b) } else { u32::from_be_bytes(b) }) & 0xff_ffff
+    };
+    Some(((0..width * height).map(|i| word(i / width * row + i % width * 4)).collect(), width, height))
+}
+
+/// What the window puts on the screen is the rendered frame, colours in their places: the window
+/// renders in the screen's byte order and hands its frames to the X server as they are.
+#[test]
+fn the_screen_shows_the_rendered_pixels() {
+    if Command::new("xwd").arg("-help").output().is_err() {
+        eprintln!("NOTICE: window test 'screen' skipped: no xwd to read the screen (apt-get install x11-apps)");
+        return;
+    }
+    let Some(disp) = own_xvfb("screen") else { return };
+    let (w, h) = (640, 360);
+    let scene = octomarch::load_scene("part4", 1.5).unwrap();
+    let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(w, h));
+    let mut child = bin()
+        .args(["window", "part4", "--size", "640x360", "--time", "1.5", "--pause"])
+        .env("DISPLAY", &disp.name)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // The window is centred (minifb places it so); poll until its first frame is up.
+    let mut db = 0.0;
+    for _ in 0..120 {
+        std::thread::sleep(Duration::from_millis(250));
+        let Some((words, sw, sh)) = screen(&disp) else { break };
+        let (x0, y0) = ((sw - w as usize) / 2, (sh - h as usize) / 2);
+        let shown: Vec<u8> = (0..(w * h) as usize)
+            .map(|i| words[(y0 + i / w as usize) * sw + x0 + i % w as usize])
+            .flat_map(|v| [(v >> 16) as u8, (v >> 8) as u8, v as u8, 255])
+            .collect();
+        db = common::psnr(&shown, &rendered.rgba);
+        if db >= 40.0 {
+            break;
+        }
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(db >= 40.0, "the screen against the rendered frame: PSNR {db:.1} dB (red and blue swapped: 26 dB)");
 }
 
 #[test]

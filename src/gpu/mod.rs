@@ -2,7 +2,7 @@
 //! cached by the shader's source, which holds the tree's structure but none of its numbers, so an
 //! animated scene compiles once and then only uploads its parameter buffer each frame.
 
-use crate::render::{Frame, Outputs, RenderOptions, View, grey_by_depth};
+use crate::render::{ColorOrder, Frame, Outputs, RenderOptions, View, grey_by_depth};
 use crate::scene::Scene;
 use crate::sdf::Sdf;
 use crate::shader::{ComputeShader, compute_shader, eval_shader};
@@ -180,6 +180,9 @@ impl Gpu {
             }
         }
         b.readback.unmap();
+        // The shader writes RGBA.
+        frame.order = ColorOrder::Rgba;
+        frame.reorder(opts.order);
         if opts.view == View::Depth {
             grey_by_depth(frame);
         }

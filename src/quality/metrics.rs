@@ -63,7 +63,7 @@ pub fn compare(test: &Frame, reference: &Frame) -> ErrorReport {
         }
     }
     let (mut se, mut max) = (0.0f64, 0u8);
-    for (a, b) in test.rgba.chunks_exact(4).zip(reference.rgba.chunks_exact(4)) {
+    for (a, b) in (0..n).map(|i| (test.rgb(i), reference.rgb(i))) {
         for c in 0..3 {
             let d = a[c].abs_diff(b[c]);
             max = max.max(d);
@@ -132,7 +132,8 @@ pub fn error_image(test: &Frame, reference: &Frame) -> Vec<u8> {
             (false, true) => [255, 0, 0],
             (true, false) => [0, 96, 255],
             _ => {
-                let d = (0..3).map(|c| test.rgba[i * 4 + c].abs_diff(reference.rgba[i * 4 + c])).max().unwrap_or(0);
+                let (a, b) = (test.rgb(i), reference.rgb(i));
+                let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
                 let g = (d as u32 * 8).min(255) as u8;
                 [g, g, g]
             }

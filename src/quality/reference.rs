@@ -56,6 +56,7 @@ pub fn render_reference(scene: &Scene, opts: &RenderOptions) -> Frame {
         }
         frame.stats.exhausted = exhausted;
     }
+    frame.reorder(opts.order);
     frame.stats.ms = start.elapsed().as_secs_f64() * 1e3;
     frame
 }

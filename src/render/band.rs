@@ -8,7 +8,7 @@ use super::cull::FramePlanes;
 use super::packet::{EffectTrees, Marched, NearTrees, PacketCtx, near_tree_reaches, shade_packet};
 use super::prepared::EffectsCull;
 use super::tiling::{BLOCK, MAX_CONES, TILE_W, cone_cell, cone_index, tile_cones};
-use super::{Phase, Prepared, Stats, View};
+use super::{ColorOrder, Phase, Prepared, Stats, View};
 use crate::camera::{LaneRays, RayGen};
 use crate::compile::{Eval, TileTree, Variants};
 use crate::lanes::{Real, V3};
@@ -70,9 +70,9 @@ impl BandOut<'_> {
         (0..T::LANES).filter(|&i| px + i % pw < self.width && py + i / pw < self.rows).fold(0, |a, i| a | 1 << i)
     }
 
-    /// Fills columns `x0..x1` of every row with the background (`rgba` as a little-endian word),
-    /// infinite depth and no steps.
-    pub fn fill(&mut self, (x0, x1): (usize, usize), rgba: u32) {
+    /// Fills columns `x0..x1` of every row with the background (`pixel`, a little-endian word in
+    /// the frame's byte order), infinite depth and no steps.
+    pub fn fill(&mut self, (x0, x1): (usize, usize), pixel: u32) {
         let x1 = x1.min(self.width);
         if x0 >= x1 {
             return;
@@ -80,7 +80,7 @@ impl BandOut<'_> {
         // Pixel by pixel in a loop the compiler turns into wide stores: as fast as the buffer
         // fill `bench` measures, where a memcpy of a tile-wide piece a call cost 4 % of Part 6's
         // 1080p frame (perf).
-        let px = rgba.to_le_bytes();
+        let px = pixel.to_le_bytes();
         for row in 0..self.rows {
             let (a, b) = (row * self.width + x0, row * self.width + x1);
             for dst in self.rgba[a * 4..b * 4].chunks_exact_mut(4) {
@@ -124,6 +124,8 @@ pub(crate) struct BandCtx<'a, T: Real> {
     pub rays: &'a RayGen,
     pub params: &'a MarchParams<T>,
     pub view: View,
+    /// The byte order of the colour pixels.
+    pub order: ColorOrder,
     /// Frustum planes of the frame's blocks, and the tree's pruned variants (`None`: no culling).
     pub cull: Option<(&'a FramePlanes, &'a Variants<T>)>,
     /// The full tree as the frame's march evaluates it (without the clamp where its points lie
@@ -287,14 +289,14 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     let pw = packet_shape::<T>().0;
     let band = Band {
         p,
-        packets: PacketCtx::new(p, V3::splat(origin), ctx.params, ctx.view),
+        packets: PacketCtx::new(p, V3::splat(origin), ctx.params, (ctx.view, ctx.order)),
         origin,
         dirs: rays.lanes(T::from_lanes(|i| (i % pw) as f64), T::from_lanes(|i| (i / pw) as f64)),
         slack: ctx.cull.map_or(0.0, |(planes, _)| planes.slack()),
         left_cell: T::mask_from_bits((0..T::LANES).filter(|i| i % pw < cone_cell::<T>().0).fold(0, |a, i| a | 1 << i)),
         variants: ctx.cull.map(|(_, v)| v),
     };
-    let background = band.packets.background_rgba;
+    let background = band.packets.background_pixel;
     stats.rays += (out.width * out.rows) as u64;
     let by = out.y0 / BLOCK;
     // Rays are clipped to the scene bounds: then a tile evaluates its tree only where its frustum

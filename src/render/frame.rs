@@ -1,4 +1,5 @@
-//! The rendered frame: RGBA8 colour, depth and per-pixel step counts, with statistics.
+//! The rendered frame: 8-bit colour (RGBA, or BGRA for a window), depth and per-pixel step
+//! counts, with statistics.
 
 use std::path::Path;
 
@@ -46,6 +47,28 @@ impl Outputs {
     pub const COLOR: Outputs = Outputs { depth: false, steps: false };
     /// Colour, depth and steps: what accuracy work needs.
     pub const ALL: Outputs = Outputs { depth: true, steps: true };
+}
+
+/// The byte order of a frame's colour pixels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ColorOrder {
+    /// Red, green, blue, alpha: what PNG files and most image libraries take.
+    #[default]
+    Rgba,
+    /// Blue, green, red, alpha: each pixel a little-endian `0xAARRGGBB` word, what X11 and
+    /// Windows windows (and so minifb's buffers) show without a conversion pass.
+    Bgra,
+}
+
+impl ColorOrder {
+    /// The pixel of colour bytes `[r, g, b]` (alpha 255) as a little-endian word in this order.
+    #[inline]
+    pub fn pixel(self, [r, g, b]: [u8; 3]) -> u32 {
+        match self {
+            ColorOrder::Rgba => u32::from_le_bytes([r, g, b, 255]),
+            ColorOrder::Bgra => u32::from_le_bytes([b, g, r, 255]),
+        }
+    }
 }
 
 /// The phases of a render that [`Stats::phase_ms`] times.
@@ -161,8 +184,11 @@ pub struct Frame {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// Colour, 4 bytes a pixel, row-major from the top row.
+    /// Colour, 4 bytes a pixel in the frame's [`order`](Frame::order), row-major from the top row.
     pub rgba: Vec<u8>,
+    /// The byte order of [`rgba`](Frame::rgba)'s pixels: the one the render was asked for
+    /// ([`RenderOptions::order`](super::RenderOptions::order)).
+    pub order: ColorOrder,
     /// Hit distance per pixel (`f32::INFINITY` where the ray missed); empty unless the render
     /// asked for it ([`Outputs::depth`]).
     pub depth: Vec<f32>,
@@ -193,11 +219,39 @@ impl Frame {
     pub fn is_hit(&self, i: usize) -> bool {
         self.depth.get(i).is_some_and(|d| d.is_finite())
     }
+    /// Puts the colour pixels in `order`, swapping red and blue in place where the frame holds
+    /// the other one.
+    pub fn reorder(&mut self, order: ColorOrder) {
+        if order != self.order {
+            for px in self.rgba.chunks_exact_mut(4) {
+                px.swap(0, 2);
+            }
+            self.order = order;
+        }
+    }
+    /// Pixel `i`'s red, green and blue bytes, whatever the frame's order.
+    #[inline]
+    pub fn rgb(&self, i: usize) -> [u8; 3] {
+        let p = &self.rgba[4 * i..4 * i + 3];
+        match self.order {
+            ColorOrder::Rgba => [p[0], p[1], p[2]],
+            ColorOrder::Bgra => [p[2], p[1], p[0]],
+        }
+    }
+    /// The colour pixels as RGBA bytes: borrowed, or converted where the frame is BGRA.
+    fn rgba_bytes(&self) -> std::borrow::Cow<'_, [u8]> {
+        match self.order {
+            ColorOrder::Rgba => std::borrow::Cow::Borrowed(&self.rgba),
+            ColorOrder::Bgra => {
+                std::borrow::Cow::Owned(self.rgba.chunks_exact(4).flat_map(|p| [p[2], p[1], p[0], p[3]]).collect())
+            }
+        }
+    }
     /// Encodes the colour buffer as a PNG into `w`.
     pub fn write_png<W: std::io::Write + std::io::Seek>(&self, w: &mut W) -> Result<(), image::ImageError> {
         image::write_buffer_with_format(
             w,
-            &self.rgba,
+            &self.rgba_bytes(),
             self.width,
             self.height,
             image::ExtendedColorType::Rgba8,
@@ -208,7 +262,7 @@ impl Frame {
     pub fn save_png(&self, path: &Path) -> Result<(), image::ImageError> {
         image::save_buffer_with_format(
             path,
-            &self.rgba,
+            &self.rgba_bytes(),
             self.width,
             self.height,
             image::ExtendedColorType::Rgba8,

@@ -9,7 +9,7 @@ mod packet;
 mod prepared;
 mod tiling;
 
-pub use frame::{Frame, Outputs, Phase, Stats, View};
+pub use frame::{ColorOrder, Frame, Outputs, Phase, Stats, View};
 pub use prepared::Prepared;
 #[cfg(feature = "gpu")]
 pub(crate) use prepared::{depth_range, grey_by_depth};
@@ -66,6 +66,8 @@ pub struct RenderOptions {
     pub view: View,
     /// Which buffers besides colour are written (depth and step counts cost stores per pixel).
     pub outputs: Outputs,
+    /// The byte order of the colour pixels ([`ColorOrder::Bgra`] for a window's buffer).
+    pub order: ColorOrder,
     /// Whether to time the phases of the render into [`Stats::phase_ms`] (costs a clock read per
     /// phase per tile and per shaded packet: for profiling runs, not for timed frames).
     pub phases: bool,
@@ -80,6 +82,7 @@ impl RenderOptions {
             backend: Backend::Simd,
             view: View::Color,
             outputs: Outputs::COLOR,
+            order: ColorOrder::Rgba,
             phases: false,
         }
     }
@@ -94,6 +97,10 @@ impl RenderOptions {
     /// The same options writing the depth and step buffers too.
     pub fn with_outputs(self, outputs: Outputs) -> Self {
         RenderOptions { outputs, ..self }
+    }
+    /// The same options with the colour pixels in another byte order.
+    pub fn with_order(self, order: ColorOrder) -> Self {
+        RenderOptions { order, ..self }
     }
 }
 

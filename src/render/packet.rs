@@ -3,7 +3,7 @@
 
 use super::band::{BandOut, PhaseClock, packet_shape};
 use super::frame::{heat, to_byte};
-use super::{Phase, Prepared, Stats, View};
+use super::{ColorOrder, Phase, Prepared, Stats, View};
 use crate::compile::{Eval, TileTree, Variant};
 use crate::lanes::{MAX_LANES, Real, V3, set_lanes};
 use crate::march::{BatchPacket, MarchParams};
@@ -29,19 +29,26 @@ pub(crate) struct PacketCtx<'a, T: Real> {
     /// Whether the packet needs normals (its materials or the view).
     normals: bool,
     background: V3<T>,
-    /// The background as an RGBA8 pixel (little-endian u32).
-    pub background_rgba: u32,
+    /// The byte order of the colour pixels.
+    order: ColorOrder,
+    /// The background's pixel in that order (a little-endian word).
+    pub background_pixel: u32,
     /// The current tile's shadow and occlusion trees (`None`: the full tree for each).
     pub effects: Option<&'a EffectTrees<T>>,
 }
 
 impl<'a, T: Real> PacketCtx<'a, T> {
-    /// The shared state of the packets of `p` seen from `origin`.
-    pub fn new(p: &'a Prepared<T>, origin: V3<T>, params: &'a MarchParams<T>, view: View) -> Self {
+    /// The shared state of the packets of `p` seen from `origin`, shown in `view` with pixels
+    /// in `order`.
+    pub fn new(
+        p: &'a Prepared<T>,
+        origin: V3<T>,
+        params: &'a MarchParams<T>,
+        (view, order): (View, ColorOrder),
+    ) -> Self {
         // With fog, rays that miss show the fog's colour (the colour far surfaces fade into).
         let fog = p.lighting.fog.filter(|_| view == View::Color);
         let background = fog.map_or(p.scene.background, |f| f.colour);
-        let [r, g, b] = background.to_array().map(to_byte);
         PacketCtx {
             p,
             params,
@@ -50,7 +57,8 @@ impl<'a, T: Real> PacketCtx<'a, T> {
             to_world: (p.axes != DMat3::IDENTITY).then(|| V3::rows_of_transpose(&p.axes.transpose())),
             normals: (p.needs_normals && view == View::Color) || matches!(view, View::Normals | View::Shadows),
             background: V3::splat(background),
-            background_rgba: u32::from_le_bytes([r, g, b, 255]),
+            order,
+            background_pixel: order.pixel(background.to_array().map(to_byte)),
             effects: None,
         }
     }
@@ -146,11 +154,16 @@ pub(crate) fn shade_packet<T: Real>(
     }
     let rgba = if hits == 0 && view != View::Steps {
         // Nothing hit: the background's pixel, without lane arithmetic.
-        [ctx.background_rgba; MAX_LANES]
+        [ctx.background_pixel; MAX_LANES]
     } else {
-        // RGB packed into one number per lane, r + 256·g + 65536·b: exact in f32 (below 2^24).
+        // The colour bytes packed into one number per lane, first + 256·second + 65536·third:
+        // exact in f32 (below 2^24).
         let byte = |c: T| (c.clamp(T::zero(), T::one()) * T::splat(255.0) + half).floor();
-        let packed = byte(shown.x) + byte(shown.y) * T::splat(256.0) + byte(shown.z) * T::splat(65536.0);
+        let (first, third) = match ctx.order {
+            ColorOrder::Rgba => (shown.x, shown.z),
+            ColorOrder::Bgra => (shown.z, shown.x),
+        };
+        let packed = byte(first) + byte(shown.y) * T::splat(256.0) + byte(third) * T::splat(65536.0);
         packed.to_u32_lanes().map(|v| v | 0xff00_0000)
     };
     store_rows::<T, u8, 4>(out.rgba, valid, corner, out.width, |i| rgba[i].to_le_bytes());

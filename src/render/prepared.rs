@@ -309,6 +309,7 @@ impl<T: Real> Prepared<T> {
         // The depth view's ramp spans the frame's own hits, known once every pixel is marched.
         let outputs = if opts.view == View::Depth { Outputs { depth: true, ..opts.outputs } } else { opts.outputs };
         frame.resize(opts.width, opts.height, outputs);
+        frame.order = opts.order;
         let rays = self.rays(opts.width, opts.height);
         let mut params = MarchParams::<T>::new(&self.scene.march, rays.pixel_angle);
         params.bisect = self.bisect;
@@ -333,6 +334,7 @@ impl<T: Real> Prepared<T> {
             rays: &rays,
             params: &params,
             view: opts.view,
+            order: opts.order,
             cull: variants.as_deref().filter(|_| self.cull).map(|v| (&*planes, v)),
             full: if clamped { &self.dist } else { &self.march_dist },
             phases: opts.phases,

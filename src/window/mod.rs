@@ -8,7 +8,7 @@ mod overlay;
 pub use orbit::Orbit;
 
 use crate::lanes::SimdLanes;
-use crate::render::{Backend, Frame, Prepared, RenderOptions, View};
+use crate::render::{Backend, ColorOrder, Frame, Prepared, RenderOptions, View};
 use crate::scene::{Scene, SceneScript, ScriptError, load_script};
 use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
 use overlay::Overlay;
@@ -151,8 +151,10 @@ struct Viewer {
 ///
 /// Frames render on a second thread, started once, while the main thread presents the previous
 /// one: the window system's copy overlaps the rendering instead of following it (what is shown
-/// is one frame behind the input). The compiled scene and the frame travel between the threads
-/// by value through two one-slot channels, so a frame allocates nothing.
+/// is one frame behind the input). Frames are rendered in the window's own byte order (BGRA) and
+/// presented as they are, minifb scaling them to the window: no conversion pass between render
+/// and screen. The compiled scene and two frames (one rendering, one on screen) travel between
+/// the threads by value through two one-slot channels, so a frame allocates nothing.
 pub fn run_window(cfg: &WindowConfig) -> Result<WindowReport, WindowError> {
     std::thread::scope(|sc| {
         let (jobs, to_render) = std::sync::mpsc::sync_channel::<(RenderState, Job)>(1);
@@ -244,8 +246,11 @@ fn run_loop(
     };
     let mut simd = Prepared::<SimdLanes>::new(&scene);
     let mut scalar: Option<Prepared<f32>> = None;
-    let mut frame = Frame::new(cfg.width, cfg.height);
-    let mut buffer = vec![0u32; ww * wh];
+    // `frame` is rendered into while `shown`, the last one rendered, is on screen.
+    let (mut frame, mut shown) = (Frame::default(), Frame::default());
+    // Where the frame is not shown as it stands (the overlay is on): a copy of it at the window's
+    // size (`canvas`), drawn over.
+    let (mut buffer, mut canvas) = (Vec::new(), None::<(usize, usize)>);
     let mut report = WindowReport::default();
     let (mut render_ms, mut frame_gaps) = (Vec::new(), Vec::new());
     let (mut dirty, mut last, mut last_present) = (true, Instant::now(), None::<Instant>);
@@ -258,7 +263,7 @@ fn run_loop(
         let now = Instant::now();
         let dt = (now - last).as_secs_f64().min(0.25);
         last = now;
-        dirty |= handle_keys(&mut window, &mut v, dt, &scene, &mut shots, &frame);
+        dirty |= handle_keys(&mut window, &mut v, dt, &scene, &mut shots, &shown);
         // Mouse: drag orbits, wheel zooms.
         let pos = window.get_mouse_pos(MouseMode::Pass);
         if window.get_mouse_down(MouseButton::Left) {
@@ -323,15 +328,14 @@ fn run_loop(
         let (nw, nh) = window.get_size();
         if (nw, nh) != (ww, wh) && nw > 0 && nh > 0 {
             (ww, wh) = (nw, nh);
-            buffer.resize(ww * wh, 0);
-            // The frame waiting to be shown was laid out for the old size.
+            // The frame waiting to be shown was rendered for the old size.
             pending = false;
             dirty = true;
         }
         if !(dirty || cfg.frames.is_some()) {
             // Nothing changed: show the last frame, keep the window responsive and the CPU idle.
             if pending {
-                present(&mut window, &buffer, (ww, wh))?;
+                present(&mut window, &shown, canvas.map(|(w, h)| (&buffer[..], w, h)))?;
                 pending = false;
             } else {
                 window.update();
@@ -340,15 +344,18 @@ fn run_loop(
             continue;
         }
         let (rw, rh) = (((ww as f64 * v.scale).round() as u32).max(1), ((wh as f64 * v.scale).round() as u32).max(1));
-        let ropts = RenderOptions::new(rw, rh).with_backend(v.backend).with_view(VIEWS[v.view]);
+        let ropts =
+            RenderOptions::new(rw, rh).with_backend(v.backend).with_view(VIEWS[v.view]).with_order(ColorOrder::Bgra);
         let camera = v.orbit.camera(&scene.camera);
         let start = Instant::now();
         // This frame renders on the render thread while the last one is presented.
         let job = Job { backend: v.backend, camera, opts: ropts };
         jobs.send((RenderState { simd, scalar, scene, frame }, job)).map_err(|_| gone())?;
-        let presented = pending.then(|| present(&mut window, &buffer, (ww, wh)));
+        let presented = pending.then(|| present(&mut window, &shown, canvas.map(|(w, h)| (&buffer[..], w, h))));
         let (state, ms) = done.recv().map_err(|_| gone())?;
         RenderState { simd, scalar, scene, frame } = state;
+        // The new frame goes on screen; the one shown until now is the next to render into.
+        std::mem::swap(&mut frame, &mut shown);
         if let Some(shown) = presented {
             shown?;
             if let Some(p) = last_present {
@@ -356,10 +363,16 @@ fn run_loop(
             }
             last_present = Some(Instant::now());
         }
-        frame.stats.ms = ms;
+        shown.stats.ms = ms;
         render_ms.push(ms);
-        upscale(&frame, &mut buffer, ww, wh);
-        let hud = hud_text(&cfg.scene, &v, &frame, last_present.map(|p| p.elapsed().as_secs_f64()));
+        let hud = hud_text(&cfg.scene, &v, &shown, frame_gaps.last().copied());
+        // The overlay's text is drawn at the window's size (crisp at any render scale) over a
+        // copy: the frame itself stays as rendered, for screenshots.
+        canvas = (v.overlay || bgra_words(&shown).is_none()).then_some((ww, wh));
+        if canvas.is_some() {
+            buffer.resize(ww * wh, 0);
+            upscale(&shown, &mut buffer, ww, wh);
+        }
         if v.overlay {
             draw_overlay(&mut buffer, ww, wh, &hud, &v);
         }
@@ -385,7 +398,7 @@ fn run_loop(
         }
     }
     if pending && window.is_open() {
-        present(&mut window, &buffer, (ww, wh))?;
+        present(&mut window, &shown, canvas.map(|(w, h)| (&buffer[..], w, h)))?;
     }
     report.ms_median = median(&mut render_ms);
     let gap = median(&mut frame_gaps);
@@ -399,15 +412,33 @@ fn run_loop(
         0.0
     };
     if let Some(path) = &cfg.screenshot {
-        frame.save_png(path).map_err(|e| WindowError::Io(format!("cannot write {}: {e}", path.display())))?;
+        shown.save_png(path).map_err(|e| WindowError::Io(format!("cannot write {}: {e}", path.display())))?;
         report.screenshot = Some(path.display().to_string());
     }
     Ok(report)
 }
 
-/// Shows `buffer` (0RGB, `size` pixels) in the window.
-fn present(window: &mut Window, buffer: &[u32], (ww, wh): (usize, usize)) -> Result<(), WindowError> {
-    window.update_with_buffer(buffer, ww, wh).map_err(|e| WindowError::Io(format!("window update failed: {e}")))
+/// Shows `frame` in the window (minifb scales it to the window's size), or `canvas` (0RGB words
+/// and their size) where the frame is shown through one.
+fn present(window: &mut Window, frame: &Frame, canvas: Option<(&[u32], usize, usize)>) -> Result<(), WindowError> {
+    // The loop draws a canvas wherever the frame's own words cannot be shown: the empty slice
+    // is never reached.
+    let (words, w, h) =
+        canvas.unwrap_or_else(|| (bgra_words(frame).unwrap_or(&[]), frame.width as usize, frame.height as usize));
+    window.update_with_buffer(words, w, h).map_err(|e| WindowError::Io(format!("window update failed: {e}")))
+}
+
+/// A BGRA frame's pixels as minifb's 0RGB words, as they lie in its buffer (minifb ignores the
+/// alpha byte); `None` for another order, or a buffer not aligned to words (every common
+/// allocator aligns it).
+fn bgra_words(frame: &Frame) -> Option<&[u32]> {
+    (frame.order == ColorOrder::Bgra).then(|| bytemuck::try_cast_slice(&frame.rgba).ok()).flatten()
+}
+
+/// minifb's 0RGB word of colour bytes `[r, g, b]`.
+#[inline]
+fn xrgb([r, g, b]: [u8; 3]) -> u32 {
+    (r as u32) << 16 | (g as u32) << 8 | b as u32
 }
 
 /// Prints a freshly loaded scene's warnings (once per load, not per animated frame).
@@ -485,26 +516,19 @@ fn handle_keys(window: &mut Window, v: &mut Viewer, dt: f64, scene: &Scene, shot
     dirty
 }
 
-/// Nearest-neighbour upscale of the rendered frame into the window buffer (0RGB).
-/// Copies the frame into the window's 0RGB buffer (nearest-neighbour when the render scale is
-/// below 1), rows spread over the cores: at 1920×1080 a one-thread loop with a division per pixel
-/// took about as long as presenting.
+/// Copies the frame into the overlay's 0RGB canvas at the window's size (nearest-neighbour when
+/// the render scale is below 1), rows spread over the cores.
 fn upscale(frame: &Frame, buf: &mut [u32], ww: usize, wh: usize) {
     use rayon::prelude::*;
     let (fw, fh) = (frame.width as usize, frame.height as usize);
-    let pixel = |c: &[u8]| (c[0] as u32) << 16 | (c[1] as u32) << 8 | c[2] as u32;
+    if fw == 0 || fh == 0 {
+        return;
+    }
     buf[..ww * wh].par_chunks_mut(ww).enumerate().for_each(|(y, row)| {
         let sy = (y * fh / wh).min(fh - 1);
-        let src = &frame.rgba[sy * fw * 4..(sy + 1) * fw * 4];
-        if fw == ww {
-            for (d, c) in row.iter_mut().zip(src.chunks_exact(4)) {
-                *d = pixel(c);
-            }
-        } else {
-            for (x, d) in row.iter_mut().enumerate() {
-                let sx = (x * fw / ww).min(fw - 1);
-                *d = pixel(&src[sx * 4..sx * 4 + 4]);
-            }
+        for (x, d) in row.iter_mut().enumerate() {
+            let sx = (x * fw / ww).min(fw - 1);
+            *d = xrgb(frame.rgb(sy * fw + sx));
         }
     });
 }
