@@ -84,8 +84,9 @@
 //! [`render`] spreads bands of rows over the cores (rayon), fills the 8×8 blocks that cannot see
 //! the scene with the background, marches each 64×8 tile's packets on the tree pruned for that
 //! tile, shades the hits (normals from the gradient, Phong, soft shadows, occlusion, fog) and
-//! writes a [`Frame`]: RGBA, plus depth and steps when [`Outputs`] asks, and [`Stats`]. A
-//! [`Prepared`] scene keeps its compiled trees between frames (the window's loop).
+//! writes a [`Frame`]: RGBA (or BGRA, [`ColorOrder`], for a window), plus depth and steps when
+//! [`Outputs`] asks, and [`Stats`]. A [`Prepared`] scene keeps its compiled trees between frames
+//! (the window's loop).
 //!
 //! ```
 //! use octomarch::{Outputs, RenderOptions, Scene, View, render, sphere};
