@@ -117,6 +117,12 @@ fn gpu_views_and_outputs_match_simd() {
         // stopped: the counts differ, the picture is alike.
         let floor = if view == View::Steps { 15.0 } else { 40.0 };
         assert!(db >= floor, "{view:?}: PSNR {db:.1} dB < {floor}");
+        // Asked for in BGRA (a window's order), the same frame with red and blue swapped.
+        let mut bgra = octomarch::Frame::default();
+        let opts = opts.with_backend(Backend::Gpu).with_order(octomarch::ColorOrder::Bgra);
+        gpu.render_into(&scene, &opts, &mut bgra).expect("GPU frame");
+        let swapped: Vec<u8> = frame.rgba.chunks_exact(4).flat_map(|p| [p[2], p[1], p[0], p[3]]).collect();
+        assert!(bgra.order == octomarch::ColorOrder::Bgra && bgra.rgba == swapped, "{view:?}: the BGRA frame");
     }
 }
 
