@@ -233,6 +233,10 @@ fn run_loop(
     let (mut ww, mut wh) = (cfg.width as usize, cfg.height as usize);
     let opts = WindowOptions { resize: true, ..WindowOptions::default() };
     let mut window = Window::new("octomarch", ww, wh, opts).map_err(|e| WindowError::NoDisplay(e.to_string()))?;
+    // minifb sleeps in each update to keep 4 ms between them (250 fps) unless told otherwise: the
+    // loop paces itself (`--max-fps`, and a sleep while nothing changes), so the frame rate it
+    // reports is the renderer's.
+    window.set_target_fps(0);
     let mut v = Viewer {
         backend: cfg.backend,
         view: 0,
