@@ -153,43 +153,77 @@ fn screen(disp: &Display) -> Option<(Vec<u32>, usize, usize)> {
     Some(((0..width * height).map(|i| word(i / width * row + i % width * 4)).collect(), width, height))
 }
 
-/// What the window puts on the screen is the rendered frame, colours in their places: the window
-/// renders in the screen's byte order and hands its frames to the X server as they are.
-#[test]
-fn the_screen_shows_the_rendered_pixels() {
-    if Command::new("xwd").arg("-help").output().is_err() {
-        eprintln!("NOTICE: window test 'screen' skipped: no xwd to read the screen (apt-get install x11-apps)");
-        return;
-    }
-    let Some(disp) = own_xvfb("screen") else { return };
-    let (w, h) = (640, 360);
-    let scene = octomarch::load_scene("part4", 1.5).unwrap();
-    let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(w, h));
-    let mut child = bin()
-        .args(["window", "part4", "--size", "640x360", "--time", "1.5", "--pause"])
-        .env("DISPLAY", &disp.name)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+/// How close the window that `args` opens (on `disp`, `w`×`h`, centred on its screen) comes
+/// to showing `expected` (RGBA at the window's size): the best PSNR seen while polling the screen
+/// until it reaches 40 dB or half a minute has passed.
+fn screen_against(disp: &Display, args: &[&str], (w, h): (usize, usize), expected: &[u8]) -> f64 {
+    let mut child =
+        bin().args(args).env("DISPLAY", &disp.name).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
     // The window is centred (minifb places it so); poll until its first frame is up.
-    let mut db = 0.0;
+    let mut best = 0.0f64;
     for _ in 0..120 {
         std::thread::sleep(Duration::from_millis(250));
-        let Some((words, sw, sh)) = screen(&disp) else { break };
-        let (x0, y0) = ((sw - w as usize) / 2, (sh - h as usize) / 2);
-        let shown: Vec<u8> = (0..(w * h) as usize)
-            .map(|i| words[(y0 + i / w as usize) * sw + x0 + i % w as usize])
+        let Some((words, sw, sh)) = screen(disp) else { break };
+        let (x0, y0) = ((sw - w) / 2, (sh - h) / 2);
+        let shown: Vec<u8> = (0..w * h)
+            .map(|i| words[(y0 + i / w) * sw + x0 + i % w])
             .flat_map(|v| [(v >> 16) as u8, (v >> 8) as u8, v as u8, 255])
             .collect();
-        db = common::psnr(&shown, &rendered.rgba);
-        if db >= 40.0 {
+        best = best.max(common::psnr(&shown, expected));
+        if best >= 40.0 {
             break;
         }
     }
     let _ = child.kill();
     let _ = child.wait();
+    best
+}
+
+/// Whether the screen can be read (`xwd`), with a notice where it cannot.
+fn can_read_screen(test: &str) -> bool {
+    let found = Command::new("xwd").arg("-help").output().is_ok();
+    if !found {
+        eprintln!("NOTICE: window test '{test}' skipped: no xwd to read the screen (apt-get install x11-apps)");
+    }
+    found
+}
+
+/// What the window puts on the screen is the rendered frame, colours in their places: the window
+/// renders in the screen's byte order and hands its frames to the X server as they are.
+#[test]
+fn the_screen_shows_the_rendered_pixels() {
+    if !can_read_screen("screen") {
+        return;
+    }
+    let Some(disp) = own_xvfb("screen") else { return };
+    let scene = octomarch::load_scene("part4", 1.5).unwrap();
+    let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(640, 360));
+    let args = ["window", "part4", "--size", "640x360", "--time", "1.5", "--pause"];
+    let db = screen_against(&disp, &args, (640, 360), &rendered.rgba);
     assert!(db >= 40.0, "the screen against the rendered frame: PSNR {db:.1} dB (red and blue swapped: 26 dB)");
+}
+
+/// A frame rendered below the window's size fills the window, each pixel repeated (nearest
+/// neighbour): a frame rate out of reach (the showcase at 1000 fps) takes the render scale to its
+/// floor, a fifth of each side.
+#[test]
+fn a_frame_rendered_smaller_fills_the_window() {
+    if !can_read_screen("scaled") {
+        return;
+    }
+    let Some(disp) = own_xvfb("scaled") else { return };
+    let ((w, h), (fw, fh)) = ((640, 360), (128, 72));
+    let scene = octomarch::load_scene("showcase", 1.5).unwrap();
+    let small = octomarch::render(&scene, &octomarch::RenderOptions::new(fw as u32, fh as u32));
+    let expected: Vec<u8> = (0..w * h)
+        .flat_map(|i: usize| {
+            let (sx, sy) = ((i % w) * fw / w, (i / w) * fh / h);
+            small.rgba[4 * (sy * fw + sx)..][..4].to_vec()
+        })
+        .collect();
+    let args = ["window", "showcase", "--size", "640x360", "--time", "1.5", "--pause", "--target-fps", "1000"];
+    let db = screen_against(&disp, &args, (w, h), &expected);
+    assert!(db >= 40.0, "the screen against the small frame upscaled: PSNR {db:.1} dB");
 }
 
 #[test]

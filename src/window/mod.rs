@@ -10,7 +10,7 @@ pub use orbit::Orbit;
 use crate::lanes::SimdLanes;
 use crate::render::{Backend, ColorOrder, Frame, Prepared, RenderOptions, View};
 use crate::scene::{Scene, SceneScript, ScriptError, load_script};
-use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
+use minifb::{Key, KeyRepeat, MouseButton, MouseMode, ScaleMode, Window, WindowOptions};
 use overlay::Overlay;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
@@ -231,7 +231,11 @@ fn run_loop(
     show_warnings(&scene, &cfg.scene);
     let mut animated = source.script.is_animated(cfg.time);
     let (mut ww, mut wh) = (cfg.width as usize, cfg.height as usize);
-    let opts = WindowOptions { resize: true, ..WindowOptions::default() };
+    // minifb copies a buffer into its image row by row where the buffer is shown centred, but
+    // through its nearest-neighbour scaler, a pixel at a time, where it stretches (even at one to
+    // one: 4.2 against 1.1 ms for a 1080p frame). The loop hands it frames at the window's size,
+    // upscaling its own where the render scale is below 1 (`canvas_size`).
+    let opts = WindowOptions { resize: true, scale_mode: ScaleMode::Center, ..WindowOptions::default() };
     let mut window = Window::new("octomarch", ww, wh, opts).map_err(|e| WindowError::NoDisplay(e.to_string()))?;
     // minifb sleeps in each update to keep 4 ms between them (250 fps) unless told otherwise: the
     // loop paces itself (`--max-fps`, and a sleep while nothing changes), so the frame rate it
@@ -372,7 +376,7 @@ fn run_loop(
         let hud = hud_text(&cfg.scene, &v, &shown, frame_gaps.last().copied());
         // The overlay's text is drawn at the window's size (crisp at any render scale) over a
         // copy: the frame itself stays as rendered, for screenshots.
-        canvas = (v.overlay || bgra_words(&shown).is_none()).then_some((ww, wh));
+        canvas = canvas_size(&shown, v.overlay, (ww, wh));
         if canvas.is_some() {
             buffer.resize(ww * wh, 0);
             upscale(&shown, &mut buffer, ww, wh);
@@ -422,14 +426,22 @@ fn run_loop(
     Ok(report)
 }
 
-/// Shows `frame` in the window (minifb scales it to the window's size), or `canvas` (0RGB words
-/// and their size) where the frame is shown through one.
+/// Shows `frame` in the window, or `canvas` (0RGB words and their size) where the frame is shown
+/// through one ([`canvas_size`]).
 fn present(window: &mut Window, frame: &Frame, canvas: Option<(&[u32], usize, usize)>) -> Result<(), WindowError> {
     // The loop draws a canvas wherever the frame's own words cannot be shown: the empty slice
     // is never reached.
     let (words, w, h) =
         canvas.unwrap_or_else(|| (bgra_words(frame).unwrap_or(&[]), frame.width as usize, frame.height as usize));
     window.update_with_buffer(words, w, h).map_err(|e| WindowError::Io(format!("window update failed: {e}")))
+}
+
+/// The size of the canvas `frame` is shown through in a window of size `window`, if it needs one:
+/// where the overlay is drawn over it, where it is smaller than the window (a render scale below
+/// 1: minifb centres what it is given) or where its words are not minifb's.
+fn canvas_size(frame: &Frame, overlay: bool, window: (usize, usize)) -> Option<(usize, usize)> {
+    let at_size = (frame.width as usize, frame.height as usize) == window;
+    (overlay || !at_size || bgra_words(frame).is_none()).then_some(window)
 }
 
 /// A BGRA frame's pixels as minifb's 0RGB words, as they lie in its buffer (minifb ignores the
