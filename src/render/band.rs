@@ -277,8 +277,20 @@ impl Tile {
     }
 }
 
-/// Renders one band (see the module comment).
-pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -> Stats {
+/// What a worker's bands reuse: the tile's rays and outcomes (15 KB of them with 16 lanes), made
+/// on the first tile that has rays, not zeroed again for every band.
+pub(crate) struct Scratch<T: Real> {
+    batch: Option<Box<RayBatch<T>>>,
+}
+
+impl<T: Real> Default for Scratch<T> {
+    fn default() -> Self {
+        Scratch { batch: None }
+    }
+}
+
+/// Renders one band (see the module comment), reusing `scratch`.
+pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>, scratch: &mut Scratch<T>) -> Stats {
     let mut stats = Stats::default();
     let mut clock = PhaseClock::new(ctx.phases);
     let (p, rays) = (ctx.p, ctx.rays);
@@ -302,8 +314,6 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
     // Rays are clipped to the scene bounds: then a tile evaluates its tree only where its frustum
     // crosses them.
     let clip_box = march_s.bounds.then_some(&p.bounds);
-    // The tile's rays and outcomes: made once per band, on the first tile that has rays.
-    let mut batch: Option<RayBatch<T>> = None;
     // Columns of dead blocks not yet filled: runs of them are filled at once.
     let mut dead = (0, 0);
     for tx in (0..out.width).step_by(TILE_W) {
@@ -351,7 +361,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>) -
             stats.sdf_evals += evals as u64 * T::LANES as u64;
         }
         clock.lap(&mut stats, Phase::Cone);
-        let batch = batch.get_or_insert_with(RayBatch::default);
+        let batch = scratch.batch.get_or_insert_with(Box::default);
         march_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
     }
     out.fill(dead, background);

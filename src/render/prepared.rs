@@ -1,6 +1,6 @@
 //! A scene compiled for one lane type: closures, material table, bounds, lighting.
 
-use super::band::{BandCtx, BandOut, render_band};
+use super::band::{BandCtx, BandOut, Scratch, render_band};
 use super::cull::FramePlanes;
 use super::{Frame, Outputs, RenderOptions, Stats, View};
 use crate::camera::RayGen;
@@ -346,9 +346,9 @@ impl<T: Real> Prepared<T> {
             .zip(optional_bands(&mut frame.depth, w * BAND_ROWS, bands))
             .zip(optional_bands(&mut frame.steps, w * BAND_ROWS, bands))
             .enumerate()
-            .map(|(band, ((rgba, depth), steps))| {
+            .map_init(Scratch::default, |scratch, (band, ((rgba, depth), steps))| {
                 let y0 = band * BAND_ROWS;
-                render_band(&ctx, BandOut { y0, rows: BAND_ROWS.min(h - y0), width: w, rgba, depth, steps })
+                render_band(&ctx, BandOut { y0, rows: BAND_ROWS.min(h - y0), width: w, rgba, depth, steps }, scratch)
             })
             .reduce(Stats::default, |mut a, b| {
                 a.add(&b);
