@@ -16,6 +16,7 @@ use crate::march::{MarchParams, MarchSettings, RayBatch, Strategy, TileMarcher, 
 use crate::sdf::{Aabb, Ball, RayClip};
 use crate::shade::AO_REACH;
 use glam::DVec3;
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
 
 /// The box holding the first `reach` of every ray from a point of `starts` towards `light`: a
@@ -277,20 +278,39 @@ impl Tile {
     }
 }
 
-/// What a worker's bands reuse: the tile's rays and outcomes (15 KB of them with 16 lanes), made
-/// on the first tile that has rays, not zeroed again for every band.
-pub(crate) struct Scratch<T: Real> {
+/// Tile batches kept between frames ([`Scratch`] takes them and gives them back).
+pub(crate) type BatchPool<T> = Mutex<Vec<Box<RayBatch<T>>>>;
+
+/// What a worker's bands reuse: the tile's rays and outcomes (15 KB of them with 16 lanes),
+/// taken from the pool on the first tile that has rays and given back when the worker is done,
+/// so a band neither zeroes one nor a frame allocates one.
+pub(crate) struct Scratch<'a, T: Real> {
+    pool: &'a BatchPool<T>,
     batch: Option<Box<RayBatch<T>>>,
 }
 
-impl<T: Real> Default for Scratch<T> {
-    fn default() -> Self {
-        Scratch { batch: None }
+impl<'a, T: Real> Scratch<'a, T> {
+    /// Scratch drawing on `pool`.
+    pub fn new(pool: &'a BatchPool<T>) -> Self {
+        Scratch { pool, batch: None }
+    }
+
+    fn batch(&mut self) -> &mut RayBatch<T> {
+        let pool = self.pool;
+        self.batch.get_or_insert_with(|| pool.lock().unwrap_or_else(PoisonError::into_inner).pop().unwrap_or_default())
+    }
+}
+
+impl<T: Real> Drop for Scratch<'_, T> {
+    fn drop(&mut self) {
+        if let Some(b) = self.batch.take() {
+            self.pool.lock().unwrap_or_else(PoisonError::into_inner).push(b);
+        }
     }
 }
 
 /// Renders one band (see the module comment), reusing `scratch`.
-pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>, scratch: &mut Scratch<T>) -> Stats {
+pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>, scratch: &mut Scratch<'_, T>) -> Stats {
     let mut stats = Stats::default();
     let mut clock = PhaseClock::new(ctx.phases);
     let (p, rays) = (ctx.p, ctx.rays);
@@ -361,7 +381,7 @@ pub(crate) fn render_band<T: Real>(ctx: &BandCtx<'_, T>, mut out: BandOut<'_>, s
             stats.sdf_evals += evals as u64 * T::LANES as u64;
         }
         clock.lap(&mut stats, Phase::Cone);
-        let batch = scratch.batch.get_or_insert_with(Box::default);
+        let batch = scratch.batch();
         march_tile(&band, &tree, &tile, batch, &mut out, &mut stats, &mut clock);
     }
     out.fill(dead, background);

@@ -1,6 +1,6 @@
 //! A scene compiled for one lane type: closures, material table, bounds, lighting.
 
-use super::band::{BandCtx, BandOut, Scratch, render_band};
+use super::band::{BandCtx, BandOut, BatchPool, Scratch, render_band};
 use super::cull::FramePlanes;
 use super::{Frame, Outputs, RenderOptions, Stats, View};
 use crate::camera::RayGen;
@@ -80,6 +80,8 @@ pub struct Prepared<T: Real> {
     tree: Sdf,
     /// Pruned variants of the tree for the last frame's slack, and the frame's block planes.
     culling: Mutex<(Option<Arc<Variants<T>>>, FramePlanes)>,
+    /// The workers' tile batches, kept from frame to frame.
+    batches: BatchPool<T>,
     /// Pruning and clipping of shadow and occlusion rays, when the scene has either and finite
     /// bounds.
     pub effects_cull: Option<EffectsCull<T>>,
@@ -233,6 +235,7 @@ impl<T: Real> Prepared<T> {
             effects_cull,
             tree,
             culling: Mutex::new((None, FramePlanes::default())),
+            batches: Mutex::new(Vec::new()),
         }
     }
 
@@ -346,10 +349,17 @@ impl<T: Real> Prepared<T> {
             .zip(optional_bands(&mut frame.depth, w * BAND_ROWS, bands))
             .zip(optional_bands(&mut frame.steps, w * BAND_ROWS, bands))
             .enumerate()
-            .map_init(Scratch::default, |scratch, (band, ((rgba, depth), steps))| {
-                let y0 = band * BAND_ROWS;
-                render_band(&ctx, BandOut { y0, rows: BAND_ROWS.min(h - y0), width: w, rgba, depth, steps }, scratch)
-            })
+            .map_init(
+                || Scratch::new(&self.batches),
+                |scratch, (band, ((rgba, depth), steps))| {
+                    let y0 = band * BAND_ROWS;
+                    render_band(
+                        &ctx,
+                        BandOut { y0, rows: BAND_ROWS.min(h - y0), width: w, rgba, depth, steps },
+                        scratch,
+                    )
+                },
+            )
             .reduce(Stats::default, |mut a, b| {
                 a.add(&b);
                 a

@@ -237,11 +237,15 @@ enum Mode {
 /// Sets the bits of the probed children of an intersection whose interval over `ball` lies
 /// below another's.
 fn drop_below(children: &[(Option<u32>, Option<Probe>, CullNode)], ball: Ball, dropped: &mut Dropped) {
-    let values: Vec<Option<f64>> =
-        children.iter().map(|(_, p, _)| p.as_ref().map(|p| (p.0)(ball.centre)).filter(|v| v.is_finite())).collect();
-    let Some(floor) = values.iter().flatten().map(|v| v - ball.radius).reduce(f64::max) else { return };
-    for ((bit, _, _), v) in children.iter().zip(&values) {
-        if let (Some(b), Some(v)) = (bit, v)
+    // Each probe is read twice (once for the floor, once against it) rather than kept in a list:
+    // this runs for every tile of every frame, and a frame allocates nothing.
+    let value = |p: &Option<Probe>| p.as_ref().map(|p| (p.0)(ball.centre)).filter(|v| v.is_finite());
+    let Some(floor) = children.iter().filter_map(|(_, p, _)| value(p)).map(|v| v - ball.radius).reduce(f64::max) else {
+        return;
+    };
+    for (bit, p, _) in children {
+        if let Some(b) = bit
+            && let Some(v) = value(p)
             && v + ball.radius < floor
         {
             *dropped |= 1 << b;
