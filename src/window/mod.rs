@@ -215,6 +215,9 @@ impl RenderState {
     }
 }
 
+/// How often the title takes the HUD's lines afresh.
+const TITLE_PERIOD: Duration = Duration::from_millis(250);
+
 /// The window's loop (see [`run`]): `jobs` hands frames to the render thread, `done` brings them
 /// back.
 fn run_loop(
@@ -263,6 +266,7 @@ fn run_loop(
     let (mut render_ms, mut frame_gaps) = (Vec::new(), Vec::new());
     let (mut dirty, mut last, mut last_present) = (true, Instant::now(), None::<Instant>);
     let mut mouse: Option<(f32, f32)> = None;
+    let (mut hud, mut last_title) = (Hud::default(), None::<Instant>);
     let mut shots = 0;
     // Whether `buffer` holds a frame not yet presented.
     let mut pending = false;
@@ -373,7 +377,7 @@ fn run_loop(
         }
         shown.stats.ms = ms;
         render_ms.push(ms);
-        let hud = hud_text(&cfg.scene, &v, &shown, frame_gaps.last().copied());
+        hud.write(&cfg.scene, &v, &shown, frame_gaps.last().copied());
         // The overlay's text is drawn at the window's size (crisp at any render scale) over a
         // copy: the frame itself stays as rendered, for screenshots.
         canvas = canvas_size(&shown, v.overlay, (ww, wh));
@@ -382,9 +386,14 @@ fn run_loop(
             upscale(&shown, &mut buffer, ww, wh);
         }
         if v.overlay {
-            draw_overlay(&mut buffer, ww, wh, &hud, &v);
+            draw_overlay(&mut buffer, ww, wh, hud.shown(), &v);
         }
-        window.set_title(&hud.join(" | "));
+        // minifb copies the title into a C string: four times a second is as often as it can
+        // be read, and leaves the frames without an allocation.
+        if last_title.is_none_or(|t| t.elapsed() >= TITLE_PERIOD) {
+            window.set_title(&hud.title);
+            last_title = Some(Instant::now());
+        }
         pending = true;
         report.frames += 1;
         dirty = false;
@@ -549,23 +558,58 @@ fn upscale(frame: &Frame, buf: &mut [u32], ww: usize, wh: usize) {
     });
 }
 
-fn hud_text(name: &str, v: &Viewer, frame: &Frame, gap: Option<f64>) -> Vec<String> {
-    let s = &frame.stats;
-    let fps = gap.map_or(1000.0 / s.ms.max(1e-3), |g| 1.0 / g.max(1e-6));
-    let mut lines = vec![
-        format!("octomarch {name}"),
-        format!("{fps:.1} fps {:.1} ms {:.1} Mrays/s", s.ms, s.rays as f64 / s.ms.max(1e-3) / 1e3),
-        format!("{:.1} steps/ray", s.steps_per_ray()),
-        format!("{} {:?} scale {:.2}", v.backend, VIEWS[v.view], v.scale),
-        format!("t={:.2}{}", v.t, if v.paused { " paused" } else { "" }),
-    ];
-    if let Some(e) = &v.error {
-        lines.push(format!("ERROR (showing last good scene): {e}"));
+/// The HUD's lines (the overlay's text, and the title's joined), written again each time into
+/// the strings of the last: a frame formats them without allocating once they have grown.
+#[derive(Default)]
+struct Hud {
+    lines: Vec<String>,
+    used: usize,
+    title: String,
+}
+
+impl Hud {
+    /// The next line, cleared.
+    fn line(&mut self) -> &mut String {
+        if self.used == self.lines.len() {
+            self.lines.push(String::new());
+        }
+        self.used += 1;
+        let line = &mut self.lines[self.used - 1];
+        line.clear();
+        line
     }
-    if let Some(n) = &v.notice {
-        lines.push(n.clone());
+
+    /// The lines for `frame`, shown `gap` seconds after the one before.
+    fn write(&mut self, name: &str, v: &Viewer, frame: &Frame, gap: Option<f64>) {
+        use std::fmt::Write;
+        let s = &frame.stats;
+        let fps = gap.map_or(1000.0 / s.ms.max(1e-3), |g| 1.0 / g.max(1e-6));
+        self.used = 0;
+        // Writing into a String cannot fail.
+        let _ = write!(self.line(), "octomarch {name}");
+        let _ = write!(self.line(), "{fps:.1} fps {:.1} ms {:.1} Mrays/s", s.ms, s.rays as f64 / s.ms.max(1e-3) / 1e3);
+        let _ = write!(self.line(), "{:.1} steps/ray", s.steps_per_ray());
+        let _ = write!(self.line(), "{} {:?} scale {:.2}", v.backend, VIEWS[v.view], v.scale);
+        let _ = write!(self.line(), "t={:.2}{}", v.t, if v.paused { " paused" } else { "" });
+        if let Some(e) = &v.error {
+            let _ = write!(self.line(), "ERROR (showing last good scene): {e}");
+        }
+        if let Some(n) = &v.notice {
+            self.line().push_str(n);
+        }
+        self.title.clear();
+        for (i, line) in self.lines[..self.used].iter().enumerate() {
+            if i > 0 {
+                self.title.push_str(" | ");
+            }
+            self.title.push_str(line);
+        }
     }
-    lines
+
+    /// The lines written last.
+    fn shown(&self) -> &[String] {
+        &self.lines[..self.used]
+    }
 }
 
 fn draw_overlay(buf: &mut [u32], ww: usize, wh: usize, lines: &[String], v: &Viewer) {
@@ -576,5 +620,45 @@ fn draw_overlay(buf: &mut [u32], ww: usize, wh: usize, lines: &[String], v: &Vie
     for (i, line) in lines.iter().enumerate() {
         let colour = if v.error.is_some() && line.starts_with("ERROR") { 0x00ff_6060 } else { 0x00ff_ffff };
         canvas.text(4, 4 + i * overlay::LINE * scale, line, colour);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The HUD's lines are written over the last ones: a line that is gone (the error, once
+    /// fixed) is gone from the overlay and the title too.
+    #[test]
+    fn the_hud_writes_its_lines_over_the_last() {
+        let scene = crate::scene::load_scene("part1", 0.0).expect("built-in scene loads");
+        let mut v = Viewer {
+            backend: Backend::Simd,
+            view: 0,
+            scale: 1.0,
+            overlay: false,
+            paused: true,
+            t: 1.5,
+            orbit: Orbit::from_camera(&scene.camera),
+            error: Some("line 3: oops".into()),
+            notice: None,
+        };
+        let (mut hud, frame) = (Hud::default(), Frame::default());
+        hud.write("part1", &v, &frame, Some(0.02));
+        assert_eq!(hud.shown().len(), 6);
+        assert_eq!(hud.shown()[1].split(' ').take(2).collect::<Vec<_>>(), ["50.0", "fps"]);
+        assert!(
+            hud.title.ends_with(" | t=1.50 paused | ERROR (showing last good scene): line 3: oops"),
+            "{}",
+            hud.title
+        );
+        v.error = None;
+        hud.write("part1", &v, &frame, Some(0.02));
+        assert_eq!(hud.shown().len(), 5);
+        assert!(
+            hud.title.starts_with("octomarch part1 | 50.0 fps") && hud.title.ends_with(" | t=1.50 paused"),
+            "{}",
+            hud.title
+        );
     }
 }
