@@ -266,7 +266,8 @@ fn run_loop(
     let (mut render_ms, mut frame_gaps) = (Vec::new(), Vec::new());
     let (mut dirty, mut last, mut last_present) = (true, Instant::now(), None::<Instant>);
     let mut mouse: Option<(f32, f32)> = None;
-    let (mut hud, mut last_title) = (Hud::default(), None::<Instant>);
+    // The title shows the HUD's lines of `last_title`'s time; `title_stale`: newer ones wait.
+    let (mut hud, mut last_title, mut title_stale) = (Hud::default(), None::<Instant>, false);
     let mut shots = 0;
     // Whether `buffer` holds a frame not yet presented.
     let mut pending = false;
@@ -346,6 +347,10 @@ fn run_loop(
         }
         if !(dirty || cfg.frames.is_some()) {
             // Nothing changed: show the last frame, keep the window responsive and the CPU idle.
+            if title_stale {
+                window.set_title(&hud.title);
+                title_stale = false;
+            }
             if pending {
                 present(&mut window, &shown, canvas.map(|(w, h)| (&buffer[..], w, h)))?;
                 pending = false;
@@ -389,10 +394,11 @@ fn run_loop(
             draw_overlay(&mut buffer, ww, wh, hud.shown(), &v);
         }
         // minifb copies the title into a C string: four times a second is as often as it can
-        // be read, and leaves the frames without an allocation.
+        // be read, and leaves the frames without an allocation (an idle loop shows the last).
+        title_stale = true;
         if last_title.is_none_or(|t| t.elapsed() >= TITLE_PERIOD) {
             window.set_title(&hud.title);
-            last_title = Some(Instant::now());
+            (last_title, title_stale) = (Some(Instant::now()), false);
         }
         pending = true;
         report.frames += 1;
