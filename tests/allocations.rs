@@ -1,6 +1,7 @@
 //! The render path allocates nothing once warm: a window renders frame after frame into the
-//! same buffers with the same compiled scene, moving its time on, and a frame must not cost the
-//! allocator (a per-frame allocation is a lock, a page fault, fragmentation over hours).
+//! same buffers with the same compiled scene, its camera moving, and a frame must not cost the
+//! allocator (a per-frame allocation is a lock, a page fault, fragmentation over hours). A tree
+//! that changes is compiled again, which allocates: that is not a warm frame.
 
 use glam::{DQuat, DVec3};
 use octomarch::{ColorOrder, Frame, Prepared, RenderOptions, SimdLanes, load_scene};
@@ -36,21 +37,21 @@ fn allocations(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::Relaxed) - before
 }
 
-/// Part 6 held still while the camera circles it, as the window's orbit moves it: once a first
-/// lap has sized the buffers and compiled the tiles' pruned trees for the views it passes, a
-/// second lap over the same views renders every frame into the same buffers, in the window's byte
+/// Part 6 held still while the camera circles it, as the window's orbit moves it: once the first
+/// laps have sized the buffers and compiled the tiles' pruned trees for the views they pass, a
+/// further lap over the same views renders every frame into the same buffers, in the window's byte
 /// order, without one allocation (the tile batches come back from the last frame, the pruning
 /// walk keeps nothing on the heap).
 #[test]
 fn a_frame_allocates_nothing_once_warm() {
     for (w, h) in [(320, 180), (1280, 720)] {
-        let counts = second_lap_allocations(RenderOptions::new(w, h).with_order(ColorOrder::Bgra));
-        assert!(counts.iter().all(|&n| n == 0), "{w}x{h}: allocations a frame on the second lap: {counts:?}");
+        let counts = last_lap_allocations(RenderOptions::new(w, h).with_order(ColorOrder::Bgra));
+        assert!(counts.iter().all(|&n| n == 0), "{w}x{h}: allocations a frame on the last lap: {counts:?}");
     }
 }
 
-/// The allocations of each frame of the second lap (see above).
-fn second_lap_allocations(opts: RenderOptions) -> Vec<usize> {
+/// The allocations of each frame of the last lap (see above).
+fn last_lap_allocations(opts: RenderOptions) -> Vec<usize> {
     let scene = load_scene("part6", 3.44).expect("built-in scene loads");
     let mut prepared = Prepared::<SimdLanes>::new(&scene);
     let centre = scene.camera.target;
@@ -64,9 +65,13 @@ fn second_lap_allocations(opts: RenderOptions) -> Vec<usize> {
         })
         .collect();
     let mut frame = Frame::default();
-    for &camera in &lap {
-        prepared.scene.camera = camera;
-        prepared.render_into(&opts, &mut frame);
+    // Three laps, so that every worker has held its tile batch at once before the count (the
+    // pool keeps as many as were ever out together).
+    for _ in 0..3 {
+        for &camera in &lap {
+            prepared.scene.camera = camera;
+            prepared.render_into(&opts, &mut frame);
+        }
     }
     lap.iter()
         .map(|&camera| {
