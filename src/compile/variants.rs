@@ -112,14 +112,15 @@ impl<T: Real> Variants<T> {
         if let Some(v) = self.cache.read().unwrap_or_else(|e| e.into_inner()).get(&dropped) {
             return TileTree::Pruned(v.clone());
         }
-        let mut cache = self.cache.write().unwrap_or_else(|e| e.into_inner());
-        if cache.len() >= MAX_VARIANTS {
+        if self.compiled() >= MAX_VARIANTS {
             return TileTree::Full;
         }
-        let v = cache.entry(dropped).or_insert_with(|| {
-            Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped), self.slack(), self.clamped))
-        });
-        TileTree::Pruned(v.clone())
+        // Compiled outside the lock, so that the other workers' tiles go on meanwhile (an
+        // animated tree compiles its variants afresh every frame); should two workers compile
+        // the same variant at once, the first one stored is kept.
+        let v = Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped), self.slack(), self.clamped));
+        let mut cache = self.cache.write().unwrap_or_else(|e| e.into_inner());
+        TileTree::Pruned(cache.entry(dropped).or_insert(v).clone())
     }
     /// The tree to evaluate inside the box `b` (shadow and occlusion rays: the box is both the
     /// frustum and the region of the interval pruning).
