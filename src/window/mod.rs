@@ -555,11 +555,25 @@ fn upscale(frame: &Frame, buf: &mut [u32], ww: usize, wh: usize) {
     if fw == 0 || fh == 0 {
         return;
     }
+    let words = bgra_words(frame);
     buf[..ww * wh].par_chunks_mut(ww).enumerate().for_each(|(y, row)| {
         let sy = (y * fh / wh).min(fh - 1);
-        for (x, d) in row.iter_mut().enumerate() {
-            let sx = (x * fw / ww).min(fw - 1);
-            *d = xrgb(frame.rgb(sy * fw + sx));
+        match words {
+            // A BGRA frame's pixels already are the canvas's words: rows copied as they are
+            // (the overlay on a frame at the window's size), or picked word by word.
+            Some(src) if fw == ww => row.copy_from_slice(&src[sy * fw..(sy + 1) * fw]),
+            Some(src) => {
+                let src = &src[sy * fw..(sy + 1) * fw];
+                for (x, d) in row.iter_mut().enumerate() {
+                    *d = src[(x * fw / ww).min(fw - 1)];
+                }
+            }
+            None => {
+                for (x, d) in row.iter_mut().enumerate() {
+                    let sx = (x * fw / ww).min(fw - 1);
+                    *d = xrgb(frame.rgb(sy * fw + sx));
+                }
+            }
         }
     });
 }
