@@ -154,29 +154,41 @@ fn screen(disp: &Display) -> Option<(Vec<u32>, usize, usize)> {
 }
 
 /// How close the window that `args` opens (on `disp`, `w`×`h`, centred on its screen) comes
-/// to showing `expected` (RGBA at the window's size): the best PSNR seen while polling the screen
-/// until it reaches 40 dB or half a minute has passed.
-fn screen_against(disp: &Display, args: &[&str], (w, h): (usize, usize), expected: &[u8]) -> f64 {
+/// to showing `expected` (RGBA at the window's size) in its rows `rows`: the best PSNR seen while
+/// polling the screen until it reaches 40 dB or half a minute has passed, and the window's 0RGB
+/// words in that poll.
+fn screen_against(
+    disp: &Display,
+    args: &[&str],
+    (w, h): (usize, usize),
+    rows: std::ops::Range<usize>,
+    expected: &[u8],
+) -> (f64, Vec<u32>) {
     let mut child =
         bin().args(args).env("DISPLAY", &disp.name).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
     // The window is centred (minifb places it so); poll until its first frame is up.
-    let mut best = 0.0f64;
+    let (mut best, mut best_words) = (0.0f64, Vec::new());
+    let wanted = &expected[4 * w * rows.start..4 * w * rows.end];
     for _ in 0..120 {
         std::thread::sleep(Duration::from_millis(250));
         let Some((words, sw, sh)) = screen(disp) else { break };
         let (x0, y0) = ((sw - w) / 2, (sh - h) / 2);
-        let shown: Vec<u8> = (0..w * h)
-            .map(|i| words[(y0 + i / w) * sw + x0 + i % w])
-            .flat_map(|v| [(v >> 16) as u8, (v >> 8) as u8, v as u8, 255])
+        let window: Vec<u32> = (0..w * h).map(|i| words[(y0 + i / w) * sw + x0 + i % w]).collect();
+        let shown: Vec<u8> = window[w * rows.start..w * rows.end]
+            .iter()
+            .flat_map(|v| [(v >> 16) as u8, (v >> 8) as u8, *v as u8, 255])
             .collect();
-        best = best.max(common::psnr(&shown, expected));
+        let db = common::psnr(&shown, wanted);
+        if db > best || best_words.is_empty() {
+            (best, best_words) = (db.max(best), window);
+        }
         if best >= 40.0 {
             break;
         }
     }
     let _ = child.kill();
     let _ = child.wait();
-    best
+    (best, best_words)
 }
 
 /// Whether the screen can be read (`xwd`), with a notice where it cannot.
@@ -199,7 +211,7 @@ fn the_screen_shows_the_rendered_pixels() {
     let scene = octomarch::load_scene("part4", 1.5).unwrap();
     let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(640, 360));
     let args = ["window", "part4", "--size", "640x360", "--time", "1.5", "--pause"];
-    let db = screen_against(&disp, &args, (640, 360), &rendered.rgba);
+    let (db, _) = screen_against(&disp, &args, (640, 360), 0..360, &rendered.rgba);
     assert!(db >= 40.0, "the screen against the rendered frame: PSNR {db:.1} dB (red and blue swapped: 26 dB)");
 }
 
@@ -222,8 +234,27 @@ fn a_frame_rendered_smaller_fills_the_window() {
         })
         .collect();
     let args = ["window", "showcase", "--size", "640x360", "--time", "1.5", "--pause", "--target-fps", "1000"];
-    let db = screen_against(&disp, &args, (w, h), &expected);
+    let (db, _) = screen_against(&disp, &args, (w, h), 0..h, &expected);
     assert!(db >= 40.0, "the screen against the small frame upscaled: PSNR {db:.1} dB");
+}
+
+/// With the overlay on, the frame is shown through a copy drawn over: below the overlay's
+/// backdrop the screen is the rendered frame, and the overlay's white text is in its corner.
+#[test]
+fn the_overlay_is_drawn_over_the_rendered_frame() {
+    if !can_read_screen("overlay") {
+        return;
+    }
+    let Some(disp) = own_xvfb("overlay") else { return };
+    let (w, h) = (640, 360);
+    let scene = octomarch::load_scene("part4", 1.5).unwrap();
+    let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(w as u32, h as u32));
+    let args = ["window", "part4", "--size", "640x360", "--time", "1.5", "--pause", "--overlay"];
+    // The HUD's few lines of 10 pixels (at this size) end well above the middle.
+    let (db, window) = screen_against(&disp, &args, (w, h), h / 2..h, &rendered.rgba);
+    assert!(db >= 40.0, "the screen below the overlay against the rendered frame: PSNR {db:.1} dB");
+    let text = (0..60).flat_map(|y| (0..w).map(move |x| y * w + x)).filter(|&i| window[i] == 0xff_ffff).count();
+    assert!(text >= 50, "the overlay's text: {text} white pixels in the top 60 rows");
 }
 
 #[test]
