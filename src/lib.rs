@@ -152,6 +152,9 @@
 //! backend uses `f32x8`).
 
 #![warn(missing_docs)]
+// One module needs `unsafe` (the window's shared-memory present: Xlib and System V shared
+// memory); it says so where it is declared, and nothing else may.
+#![deny(unsafe_code)]
 
 mod camera;
 mod compile;

@@ -32,14 +32,16 @@ fn display(test: &str) -> Option<Display> {
     {
         return Some(Display { name: d, server: None });
     }
-    own_xvfb(test)
+    own_xvfb(test, &[])
 }
 
-/// An `Xvfb` of 1280×1024 started for the test (no window manager: windows sit where they ask).
-fn own_xvfb(test: &str) -> Option<Display> {
+/// An `Xvfb` of 1280×1024 started for the test (no window manager: windows sit where they ask),
+/// with `extra` arguments.
+fn own_xvfb(test: &str, extra: &[&str]) -> Option<Display> {
     // -displayfd: Xvfb picks a free display itself and prints its number once it accepts clients.
     let spawned = Command::new("Xvfb")
         .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+        .args(extra)
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn();
@@ -207,7 +209,7 @@ fn the_screen_shows_the_rendered_pixels() {
     if !can_read_screen("screen") {
         return;
     }
-    let Some(disp) = own_xvfb("screen") else { return };
+    let Some(disp) = own_xvfb("screen", &[]) else { return };
     let scene = octomarch::load_scene("part4", 1.5).unwrap();
     let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(640, 360));
     let args = ["window", "part4", "--size", "640x360", "--time", "1.5", "--pause"];
@@ -223,7 +225,7 @@ fn a_frame_rendered_smaller_fills_the_window() {
     if !can_read_screen("scaled") {
         return;
     }
-    let Some(disp) = own_xvfb("scaled") else { return };
+    let Some(disp) = own_xvfb("scaled", &[]) else { return };
     let ((w, h), (fw, fh)) = ((640, 360), (128, 72));
     let scene = octomarch::load_scene("showcase", 1.5).unwrap();
     let small = octomarch::render(&scene, &octomarch::RenderOptions::new(fw as u32, fh as u32));
@@ -245,7 +247,7 @@ fn the_overlay_is_drawn_over_the_rendered_frame() {
     if !can_read_screen("overlay") {
         return;
     }
-    let Some(disp) = own_xvfb("overlay") else { return };
+    let Some(disp) = own_xvfb("overlay", &[]) else { return };
     let (w, h) = (640, 360);
     let scene = octomarch::load_scene("part4", 1.5).unwrap();
     let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(w as u32, h as u32));
@@ -255,6 +257,36 @@ fn the_overlay_is_drawn_over_the_rendered_frame() {
     assert!(db >= 40.0, "the screen below the overlay against the rendered frame: PSNR {db:.1} dB");
     let text = (0..60).flat_map(|y| (0..w).map(move |x| y * w + x)).filter(|&i| window[i] == 0xff_ffff).count();
     assert!(text >= 50, "the overlay's text: {text} white pixels in the top 60 rows");
+}
+
+/// The window's JSON for a short paused run of Part 4 at 640×360 on `disp`, and its stderr.
+fn short_run(disp: &Display) -> (serde_json::Value, String) {
+    let args = ["window", "part4", "--size", "640x360", "--time", "1.5", "--pause", "--frames", "3", "--json"];
+    let out = bin().args(args).env("DISPLAY", &disp.name).output().unwrap();
+    assert!(out.status.success(), "window failed: {}", String::from_utf8_lossy(&out.stderr));
+    (serde_json::from_slice(&out.stdout).expect("one JSON object"), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Frames reach a local X server through shared memory (MIT-SHM); a server without it gets them
+/// down the connection (minifb's own present), the same pixels on the screen.
+#[test]
+fn frames_go_through_shared_memory_where_the_server_has_it() {
+    if !can_read_screen("shm") {
+        return;
+    }
+    let Some(disp) = own_xvfb("shm", &[]) else { return };
+    let (v, _) = short_run(&disp);
+    assert_eq!(v["shared_memory"], true, "Xvfb has MIT-SHM: {v}");
+    drop(disp);
+    let Some(disp) = own_xvfb("no shm", &["-extension", "MIT-SHM"]) else { return };
+    let (v, stderr) = short_run(&disp);
+    assert_eq!(v["shared_memory"], false, "{v}");
+    assert!(stderr.contains("presenting without shared memory"), "no notice: {stderr}");
+    let scene = octomarch::load_scene("part4", 1.5).unwrap();
+    let rendered = octomarch::render(&scene, &octomarch::RenderOptions::new(640, 360));
+    let args = ["window", "part4", "--size", "640x360", "--time", "1.5", "--pause"];
+    let (db, _) = screen_against(&disp, &args, (640, 360), 0..360, &rendered.rgba);
+    assert!(db >= 40.0, "the screen without MIT-SHM against the rendered frame: PSNR {db:.1} dB");
 }
 
 #[test]

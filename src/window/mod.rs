@@ -4,6 +4,9 @@
 
 mod orbit;
 mod overlay;
+// Xlib and shared memory are C interfaces: each unsafe block says why it holds.
+#[allow(unsafe_code)]
+mod shm;
 
 pub use orbit::Orbit;
 
@@ -12,6 +15,7 @@ use crate::render::{Backend, ColorOrder, Frame, Prepared, RenderOptions, View};
 use crate::scene::{Scene, SceneScript, ScriptError, load_script};
 use minifb::{Key, KeyRepeat, MouseButton, MouseMode, ScaleMode, Window, WindowOptions};
 use overlay::Overlay;
+use shm::ShmImage;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
@@ -60,6 +64,9 @@ pub struct WindowReport {
     pub reloads: u64,
     /// Reloads that failed (the last good scene was kept).
     pub reload_errors: u64,
+    /// Whether frames went to the screen through the X server's shared memory (MIT-SHM) rather
+    /// than down the connection (minifb's `XPutImage`).
+    pub shared_memory: bool,
 }
 
 /// Why the window could not run.
@@ -244,6 +251,8 @@ fn run_loop(
     // loop paces itself (`--max-fps`, and a sleep while nothing changes), so the frame rate it
     // reports is the renderer's.
     window.set_target_fps(0);
+    // Declared after the window, so dropped before it: it uses the window's X connection.
+    let mut shm = shared_image(&window, (ww, wh));
     let mut v = Viewer {
         backend: cfg.backend,
         view: 0,
@@ -341,6 +350,9 @@ fn run_loop(
         let (nw, nh) = window.get_size();
         if (nw, nh) != (ww, wh) && nw > 0 && nh > 0 {
             (ww, wh) = (nw, nh);
+            // The old segment is given back before the new one is made.
+            drop(shm.take());
+            shm = shared_image(&window, (ww, wh));
             // The frame waiting to be shown was rendered for the old size.
             pending = false;
             dirty = true;
@@ -352,7 +364,7 @@ fn run_loop(
                 title_stale = false;
             }
             if pending {
-                present(&mut window, &shown, canvas.map(|(w, h)| (&buffer[..], w, h)))?;
+                present(&mut window, shm.as_mut(), &shown, canvas.map(|(w, h)| (&buffer[..], w, h)))?;
                 pending = false;
             } else {
                 window.update();
@@ -368,7 +380,8 @@ fn run_loop(
         // This frame renders on the render thread while the last one is presented.
         let job = Job { backend: v.backend, camera, opts: ropts };
         jobs.send((RenderState { simd, scalar, scene, frame }, job)).map_err(|_| gone())?;
-        let presented = pending.then(|| present(&mut window, &shown, canvas.map(|(w, h)| (&buffer[..], w, h))));
+        let presented =
+            pending.then(|| present(&mut window, shm.as_mut(), &shown, canvas.map(|(w, h)| (&buffer[..], w, h))));
         let (state, ms) = done.recv().map_err(|_| gone())?;
         RenderState { simd, scalar, scene, frame } = state;
         // The new frame goes on screen; the one shown until now is the next to render into.
@@ -421,8 +434,9 @@ fn run_loop(
         }
     }
     if pending && window.is_open() {
-        present(&mut window, &shown, canvas.map(|(w, h)| (&buffer[..], w, h)))?;
+        present(&mut window, shm.as_mut(), &shown, canvas.map(|(w, h)| (&buffer[..], w, h)))?;
     }
+    report.shared_memory = shm.is_some();
     report.ms_median = median(&mut render_ms);
     let gap = median(&mut frame_gaps);
     let slow_gap = percentile(&mut frame_gaps, 0.95);
@@ -442,13 +456,40 @@ fn run_loop(
 }
 
 /// Shows `frame` in the window, or `canvas` (0RGB words and their size) where the frame is shown
-/// through one ([`canvas_size`]).
-fn present(window: &mut Window, frame: &Frame, canvas: Option<(&[u32], usize, usize)>) -> Result<(), WindowError> {
+/// through one ([`canvas_size`]): through `shm` where there is one of that size.
+fn present(
+    window: &mut Window,
+    shm: Option<&mut ShmImage>,
+    frame: &Frame,
+    canvas: Option<(&[u32], usize, usize)>,
+) -> Result<(), WindowError> {
     // The loop draws a canvas wherever the frame's own words cannot be shown: the empty slice
     // is never reached.
     let (words, w, h) =
         canvas.unwrap_or_else(|| (bgra_words(frame).unwrap_or(&[]), frame.width as usize, frame.height as usize));
-    window.update_with_buffer(words, w, h).map_err(|e| WindowError::Io(format!("window update failed: {e}")))
+    match shm.filter(|s| s.size() == (w, h)) {
+        Some(shm) => {
+            shm.present(words);
+            // Events only: the frame is on its way.
+            window.update();
+            Ok(())
+        }
+        None => {
+            window.update_with_buffer(words, w, h).map_err(|e| WindowError::Io(format!("window update failed: {e}")))
+        }
+    }
+}
+
+/// A shared-memory image for a window of `size`, or `None` (said once on stderr) where the X
+/// server or the system cannot give one: the window then presents through minifb.
+fn shared_image(window: &Window, (w, h): (usize, usize)) -> Option<ShmImage> {
+    match ShmImage::new(window, w, h) {
+        Ok(shm) => Some(shm),
+        Err(e) => {
+            eprintln!("window: presenting without shared memory ({e})");
+            None
+        }
+    }
 }
 
 /// The size of the canvas `frame` is shown through in a window of size `window`, if it needs one:

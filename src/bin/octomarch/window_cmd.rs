@@ -40,7 +40,7 @@ pub fn run(a: WindowArgs) -> Result<(), Failure> {
         let v = json!({
             "frames": report.frames, "fps_median": report.fps_median, "fps_p5": report.fps_p5, "ms_median": report.ms_median,
             "screenshot": report.screenshot, "reloads": report.reloads, "reload_errors": report.reload_errors,
-            "width": width, "height": height, "simd": octomarch::simd_level(),
+            "shared_memory": report.shared_memory, "width": width, "height": height, "simd": octomarch::simd_level(),
         });
         println!("{v}");
     }
