@@ -1,9 +1,9 @@
 //! One march suite, run against every strategy and lane type: a tile's rays marched by the
-//! [`TileMarcher`] packet by packet and as a stream, in f32, f32x8, f32x16 and `Pair<f32x16>`,
-//! must give every ray the outcome the one-lane f32 marcher gives it (hit or miss, exhaustion, the
-//! hit point), keep the step cap, keep their masks consistent and never produce NaN. The scenes
-//! are every node kind of the catalogue, seen through a camera,
-//! under the article's settings and under octomarch's defaults.
+//! [`TileMarcher`] packet by packet and as a stream, in f32, f32x8, f32x16, `Pair<f32x8>` and
+//! `Pair<f32x16>`, must give every ray the outcome the one-lane f32 marcher gives it (hit or miss,
+//! exhaustion, the hit point), keep the step cap, keep their masks consistent and never produce
+//! NaN. The scenes are every node kind of the catalogue, seen through a camera, under the
+//! article's settings and under octomarch's defaults.
 
 mod common;
 
@@ -108,6 +108,9 @@ fn every_strategy_and_lane_type_gives_each_ray_the_one_lane_outcome() {
                 ("f32x8 stream", march_tile::<f32x8>(&tree, eye, m, Strategy::Stream)),
                 ("f32x16 packets", march_tile::<f32x16>(&tree, eye, m, Strategy::Packets)),
                 ("f32x16 stream", march_tile::<f32x16>(&tree, eye, m, Strategy::Stream)),
+                // The SIMD backend's lane type without AVX-512.
+                ("Pair<f32x8> packets", march_tile::<Pair<f32x8>>(&tree, eye, m, Strategy::Packets)),
+                ("Pair<f32x8> stream", march_tile::<Pair<f32x8>>(&tree, eye, m, Strategy::Stream)),
                 ("Pair<f32x16> packets", march_tile::<Pair<f32x16>>(&tree, eye, m, Strategy::Packets)),
                 ("Pair<f32x16> stream", march_tile::<Pair<f32x16>>(&tree, eye, m, Strategy::Stream)),
             ];
