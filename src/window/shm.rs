@@ -71,6 +71,12 @@ impl ShmImage {
             }
             let screen = (xlib.XDefaultScreen)(display);
             let (visual, depth) = ((xlib.XDefaultVisual)(display, screen), (xlib.XDefaultDepth)(display, screen));
+            // The frame's words are 0RGB: the screen must take 8 bits a channel in those places
+            // (a 30-bit screen would not; minifb's own present is left to such screens).
+            let masks = ((*visual).red_mask, (*visual).green_mask, (*visual).blue_mask);
+            if masks != (0xff_0000, 0xff00, 0xff) {
+                return Err(format!("a visual with channel masks {masks:x?}"));
+            }
             let mut segment = Box::new(XShmSegmentInfo {
                 shmseg: 0,
                 shmid: -1,
