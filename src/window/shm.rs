@@ -109,10 +109,12 @@ impl ShmImage {
                 return Err(format!("shmget of {bytes} bytes failed"));
             }
             let addr = libc::shmat(id, std::ptr::null(), 0);
-            // Removed now, it lives while attached: the kernel frees it when both sides detach,
-            // even should the process die.
-            libc::shmctl(id, libc::IPC_RMID, std::ptr::null_mut());
+            // Marked for removal once the server has it too (Linux would let the server attach a
+            // removed segment, other systems not): it then lives while attached, and the kernel
+            // frees it when both sides detach, even should the process die.
+            let remove = || libc::shmctl(id, libc::IPC_RMID, std::ptr::null_mut());
             if addr as isize == -1 {
+                remove();
                 (xlib.XDestroyImage)(image);
                 return Err("shmat failed".into());
             }
@@ -124,6 +126,7 @@ impl ShmImage {
             (xext.XShmAttach)(display, &mut *segment);
             (xlib.XSync)(display, xlib::False);
             (xlib.XSetErrorHandler)(previous);
+            remove();
             if ATTACH_FAILED.load(Ordering::SeqCst) {
                 (*image).data = std::ptr::null_mut();
                 (xlib.XDestroyImage)(image);
