@@ -120,6 +120,10 @@ impl<T: Real> Variants<T> {
         // the same variant at once, the first one stored is kept.
         let v = Arc::new(Variant::new(&self.cull.prune(&self.tree, dropped), self.slack(), self.clamped));
         let mut cache = self.cache.write().unwrap_or_else(|e| e.into_inner());
+        // Checked again: another worker may have filled the cache meanwhile.
+        if cache.len() >= MAX_VARIANTS && !cache.contains_key(&dropped) {
+            return TileTree::Full;
+        }
         TileTree::Pruned(cache.entry(dropped).or_insert(v).clone())
     }
     /// The tree to evaluate inside the box `b` (shadow and occlusion rays: the box is both the
