@@ -237,17 +237,23 @@ enum Mode {
 /// Sets the bits of the probed children of an intersection whose interval over `ball` lies
 /// below another's.
 fn drop_below(children: &[(Option<u32>, Option<Probe>, CullNode)], ball: Ball, dropped: &mut Dropped) {
-    // Each probe is read twice (once for the floor, once against it) rather than kept in a list:
-    // this runs for every tile of every frame, and a frame allocates nothing.
-    let value = |p: &Option<Probe>| p.as_ref().map(|p| (p.0)(ball.centre)).filter(|v| v.is_finite());
-    let Some(floor) = children.iter().filter_map(|(_, p, _)| value(p)).map(|v| v - ball.radius).reduce(f64::max) else {
-        return;
-    };
+    // Each probe is read once. The values of the children that may go wait for the floor on the
+    // stack, by bit (each holds one of `Dropped`'s bits): this runs for every tile of every
+    // frame, and a frame allocates nothing.
+    let mut values = [0.0; Dropped::BITS as usize];
+    let (mut candidates, mut floor): (Dropped, _) = (0, f64::NEG_INFINITY);
     for (bit, p, _) in children {
-        if let Some(b) = bit
-            && let Some(v) = value(p)
-            && v + ball.radius < floor
-        {
+        let Some(v) = p.as_ref().map(|p| (p.0)(ball.centre)).filter(|v| v.is_finite()) else { continue };
+        floor = floor.max(v - ball.radius);
+        if let Some(b) = *bit {
+            values[b as usize] = v;
+            candidates |= 1 << b;
+        }
+    }
+    while candidates != 0 {
+        let b = candidates.trailing_zeros();
+        candidates &= candidates - 1;
+        if values[b as usize] + ball.radius < floor {
             *dropped |= 1 << b;
         }
     }
