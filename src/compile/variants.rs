@@ -108,12 +108,15 @@ impl<T: Real> Variants<T> {
         if dropped == 0 {
             return TileTree::Full;
         }
-        // A poisoned lock only means another thread panicked mid-insert: the map is still valid.
-        if let Some(v) = self.cache.read().unwrap_or_else(|e| e.into_inner()).get(&dropped) {
-            return TileTree::Pruned(v.clone());
-        }
-        if self.compiled() >= MAX_VARIANTS {
-            return TileTree::Full;
+        {
+            // A poisoned lock only means another thread panicked mid-insert: the map is still valid.
+            let cache = self.cache.read().unwrap_or_else(|e| e.into_inner());
+            if let Some(v) = cache.get(&dropped) {
+                return TileTree::Pruned(v.clone());
+            }
+            if cache.len() >= MAX_VARIANTS {
+                return TileTree::Full;
+            }
         }
         // Compiled outside the lock, so that the other workers' tiles go on meanwhile (an
         // animated tree compiles its variants afresh every frame); should two workers compile
